@@ -1,0 +1,32 @@
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace kolsky::scenes
+{
+  /// Catches SIGINT and SIGTERM so that a running scene can stop cleanly
+  /// (RunContext::stop_requested).
+  void install_stop_handlers();
+
+  struct Invocation
+  {
+    std::string parameter_file;
+    std::vector<std::string> overrides; // "Sub/Entry=value"
+    bool validate_only = false;
+    std::string command_line;
+  };
+
+  /// Reads, checks and (unless validate_only) runs the scene a parameter file
+  /// names. Returns the process exit code (core::ExitCode); prints errors as
+  /// one line on stderr.
+  int run_parameter_file(const Invocation &invocation);
+
+  /// Prints every parameter of a scene with its default and documentation as
+  /// a valid parameter file. Returns the exit code.
+  int print_parameters(const std::string &scene, std::ostream &out);
+
+  /// Prints the scenes this executable knows.
+  void print_scene_list(std::ostream &out);
+} // namespace kolsky::scenes

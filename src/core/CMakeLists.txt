@@ -1,0 +1,3 @@
+kolsky_add_module(NAME core
+  SOURCES parameters.cc
+  DEPENDS kolsky_io)

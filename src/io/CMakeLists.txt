@@ -1,0 +1,3 @@
+kolsky_add_module(NAME io
+  SOURCES results_file.cc summary.cc
+  DEPENDS kolsky::hdf5)

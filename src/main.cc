@@ -1,0 +1,118 @@
+// The kolsky executable: a thin dispatcher over the scenes, the parameter
+// tools and the benchmarks.
+#include <kolsky/core/input_error.h>
+#include <kolsky/io/results_file.h>
+#include <kolsky/scenes/frame.h>
+#include <kolsky/version.h>
+
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  void print_usage(std::ostream &out)
+  {
+    out << "kolsky " << KOLSKY_VERSION << " (" << KOLSKY_GIT_REVISION << ")\n"
+        << "usage:\n"
+        << "  kolsky FILE.prm [--set Sub/Entry=VALUE ...]    run the scene the file names\n"
+        << "  kolsky --validate FILE.prm [--set ...]         check a parameter file without running it\n"
+        << "  kolsky --print-params SCENE                    every parameter of SCENE with its default\n"
+        << "  kolsky --list-scenes                           the scenes this executable has\n"
+        << "  kolsky csv RUN.h5 SERIES [OUT.csv]             a time series of run.h5 as CSV\n"
+        << "  kolsky --version | --help\n"
+        << "exit codes: 0 done, 2 bad input, 3 run stopped early (results kept), 4 internal error\n"
+        << "scenes:\n";
+    kolsky::scenes::print_scene_list(out);
+  }
+
+  int usage_error(const std::string &message)
+  {
+    std::cerr << "kolsky: error: " << message << " (kolsky --help shows the usage)" << std::endl;
+    return kolsky::core::exit_input_error;
+  }
+
+  int export_csv(const std::vector<std::string> &args)
+  {
+    if (args.size() < 3 || args.size() > 4)
+      return usage_error("csv takes RUN.h5 SERIES [OUT.csv]");
+    try
+      {
+        if (args.size() == 4)
+          {
+            std::ofstream out(args[3]);
+            if (!out)
+              return usage_error("csv: cannot write '" + args[3] + "'");
+            kolsky::io::export_series_csv(args[1], args[2], out);
+          }
+        else
+          kolsky::io::export_series_csv(args[1], args[2], std::cout);
+      }
+    catch (const std::exception &e)
+      {
+        std::cerr << "kolsky: error: " << e.what() << std::endl;
+        return kolsky::core::exit_input_error;
+      }
+    return kolsky::core::exit_ok;
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty())
+    {
+      print_usage(std::cerr);
+      return kolsky::core::exit_input_error;
+    }
+  const std::string &first = args.front();
+  if (first == "--help" || first == "-h")
+    {
+      print_usage(std::cout);
+      return kolsky::core::exit_ok;
+    }
+  if (first == "--version")
+    {
+      std::cout << "kolsky " << KOLSKY_VERSION << " (" << KOLSKY_GIT_REVISION << ")" << std::endl;
+      return kolsky::core::exit_ok;
+    }
+  if (first == "--list-scenes")
+    {
+      kolsky::scenes::print_scene_list(std::cout);
+      return kolsky::core::exit_ok;
+    }
+  if (first == "--print-params")
+    {
+      if (args.size() != 2)
+        return usage_error("--print-params takes one scene name");
+      return kolsky::scenes::print_parameters(args[1], std::cout);
+    }
+  if (first == "csv")
+    return export_csv(args);
+
+  kolsky::scenes::Invocation invocation;
+  for (int i = 0; i < argc; ++i)
+    invocation.command_line += (i ? " " : "") + std::string(argv[i]);
+  for (std::size_t i = 0; i < args.size(); ++i)
+    {
+      if (args[i] == "--validate")
+        invocation.validate_only = true;
+      else if (args[i] == "--set")
+        {
+          if (i + 1 == args.size())
+            return usage_error("--set needs Sub/Entry=VALUE");
+          invocation.overrides.push_back(args[++i]);
+        }
+      else if (args[i].rfind("--", 0) == 0)
+        return usage_error("unknown option '" + args[i] + "'");
+      else if (invocation.parameter_file.empty())
+        invocation.parameter_file = args[i];
+      else
+        return usage_error("a second parameter file '" + args[i] + "'; give one");
+    }
+  if (invocation.parameter_file.empty())
+    return usage_error("no parameter file given");
+  return kolsky::scenes::run_parameter_file(invocation);
+}

@@ -1,0 +1,32 @@
+# kolsky_scene(NAME <scene> SOURCES ... MODULES ...): a scene is compiled in
+# when every module it uses is enabled; scene_list.cc then lists it.
+set(scene_sources scene.cc scene_list.cc frame.cc)
+set(scene_modules kolsky_core kolsky_io)
+set(scene_definitions "")
+macro(kolsky_scene)
+  cmake_parse_arguments(S "" "NAME" "SOURCES;MODULES" ${ARGN})
+  set(_ok TRUE)
+  foreach(m IN LISTS S_MODULES)
+    if(NOT m IN_LIST KOLSKY_MODULES OR NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../${m}/CMakeLists.txt)
+      set(_ok FALSE)
+    endif()
+  endforeach()
+  if(_ok)
+    list(APPEND scene_sources ${S_SOURCES})
+    foreach(m IN LISTS S_MODULES)
+      list(APPEND scene_modules kolsky_${m})
+    endforeach()
+    list(APPEND scene_definitions KOLSKY_HAVE_SCENE_${S_NAME}=1)
+    set(KOLSKY_SCENES ${KOLSKY_SCENES} ${S_NAME} CACHE INTERNAL "")
+  endif()
+endmacro()
+
+set(KOLSKY_SCENES "" CACHE INTERNAL "")
+# One line a scene: its name, its sources, the modules it uses.
+include(${CMAKE_CURRENT_SOURCE_DIR}/scenes.cmake)
+
+list(REMOVE_DUPLICATES scene_modules)
+kolsky_add_module(NAME scenes SOURCES ${scene_sources} DEPENDS ${scene_modules})
+target_compile_definitions(kolsky_scenes PRIVATE ${scene_definitions})
+add_dependencies(kolsky_scenes kolsky_version_header)
+message(STATUS "Kolsky scenes: ${KOLSKY_SCENES}")

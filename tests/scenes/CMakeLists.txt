@@ -1,0 +1,22 @@
+# Scene regression tests: a parameter file plus the numbers its summary must
+# reach (from theory or an independent reference), checked by check_scene.py.
+# kolsky_scene_test(NAME <test> SCENE <scene> [PRM <file>] [TIMEOUT s])
+function(kolsky_scene_test)
+  cmake_parse_arguments(T "" "NAME;SCENE;PRM;TIMEOUT" "" ${ARGN})
+  if(NOT T_SCENE IN_LIST KOLSKY_SCENES)
+    return()
+  endif()
+  if(NOT T_PRM)
+    set(T_PRM ${CMAKE_CURRENT_SOURCE_DIR}/${T_NAME}.prm)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 900)
+  endif()
+  add_test(NAME scene.${T_NAME}
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_scene.py
+            $<TARGET_FILE:kolsky> ${T_PRM} ${CMAKE_CURRENT_SOURCE_DIR}/${T_NAME}.expected
+            ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME})
+  set_tests_properties(scene.${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/scene_tests.cmake)

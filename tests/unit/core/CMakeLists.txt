@@ -1,0 +1,1 @@
+kolsky_unit_test(NAME test_core_parameters SOURCES parameters_test.cc DEPENDS kolsky_core)
