@@ -1,0 +1,22 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace kolsky::analysis
+{
+  /// Fragments: connected sets of particles joined by intact bonds.
+  struct Fragments
+  {
+    std::vector<std::uint32_t> fragment_of; // per particle, fragments numbered by decreasing size
+    std::vector<double> size;               // per fragment, sum of particle volumes (area x thickness), m^3
+    /// Cumulative mass-passing distribution: sorted sizes and the volume
+    /// fraction in fragments of at most that size.
+    std::vector<double> sorted_size, passing_fraction;
+    double d50 = 0; // m^3, the size at 50 % passing (linear interpolation)
+  };
+
+  /// Union-find over the intact bonds (pairs of particle indices).
+  Fragments find_fragments(const std::vector<double> &particle_volume,
+                           const std::vector<std::pair<std::uint32_t, std::uint32_t>> &intact_bonds);
+} // namespace kolsky::analysis

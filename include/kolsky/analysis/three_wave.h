@@ -1,0 +1,90 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace kolsky::analysis
+{
+  /// A bar of the SHPB as the 1-D wave analysis sees it.
+  struct BarProperties
+  {
+    double youngs_modulus = 210e9; // Pa
+    double density = 7800;         // kg/m^3
+    double area = 0;               // m^2, the cross-section convention of the run
+    double wave_speed() const;     // sqrt(E/rho), m/s
+    double impedance() const;      // rho c A, kg/s
+  };
+
+  /// Gauge records of one test, simulated or measured. Strains are engineering
+  /// strains with tension positive, so the incident compressive pulse is
+  /// negative, as a bridge on a lab bar reads it. Sampling must be uniform.
+  struct GaugeRecord
+  {
+    std::vector<double> time;       // s
+    std::vector<double> incident;   // strain at gauge A on the incident bar (incident + reflected)
+    std::vector<double> transmitted; // strain at gauge B on the transmitted bar
+  };
+
+  struct ThreeWaveSetup
+  {
+    BarProperties incident_bar, transmitted_bar;
+    double gauge_a_to_specimen = 0.75; // m, from gauge A to the incident bar's specimen face
+    double gauge_b_to_specimen = 0.375; // m, from the transmitted bar's specimen face to gauge B
+    double specimen_diameter = 0.05;    // m
+    double specimen_thickness = 0.015;  // m (out-of-plane thickness t)
+    double static_modulus = 42.3e9;     // Pa, E_s for the strain rate
+    /// The incident front is where |strain| first exceeds this fraction of the
+    /// incident peak, or five noise deviations of the pre-trigger record,
+    /// whichever is larger.
+    double start_fraction = 0.005;
+    double equilibrium_tolerance = 0.05; // |eta| and |xi| limits of the windows
+  };
+
+  /// The three-wave analysis of SPEC section 4: waves shifted to the specimen
+  /// faces, end forces, Brazilian tensile stress, rates and equilibrium.
+  /// Forces are positive in compression. Time 0 is the arrival of the
+  /// incident front at the specimen face.
+  struct ThreeWaveResult
+  {
+    std::vector<double> time; // s, at the specimen faces
+    std::vector<double> incident, reflected, transmitted; // strains at the faces
+    std::vector<double> force_incident_face;    // P1 = -E A (eps_in + eps_re), N
+    std::vector<double> force_transmitted_face; // P2 = -E A eps_tr, N
+    std::vector<double> tensile_stress;         // sigma = 2P/(pi D t), P = (P1+P2)/2, Pa
+    std::vector<double> eta;                    // 2 (P1-P2)/(P1+P2)
+    std::vector<double> xi;                     // (1/2)(s1-s2)/(s1+s2) = eta/4
+
+    double gauge_a_front_time = 0;   // s, incident front at gauge A (record time)
+    double dynamic_tensile_strength = 0; // Pa, peak of sigma
+    double time_of_peak = 0;         // s
+    double stress_rate_fit = 0;      // Pa/s, linear fit of sigma between 10 % and 90 % of the peak
+    double stress_rate_secant = 0;   // Pa/s, peak / time_of_peak
+    double strain_rate = 0;          // 1/s, stress_rate_fit / E_s
+    double eta_window_start = 0, eta_window_end = 0; // s, longest run with |eta| <= tolerance
+    double xi_window_start = 0, xi_window_end = 0;   // s, longest run with |xi| <= tolerance
+    /// Non-empty when the incident and reflected waves overlap at gauge A (the
+    /// separation by windows is then only approximate).
+    std::string warning;
+  };
+
+  /// Throws std::invalid_argument with a sentence when the record cannot be
+  /// analysed (sizes differ, non-uniform sampling, no pulse found).
+  ThreeWaveResult analyse_three_waves(const GaugeRecord &record, const ThreeWaveSetup &setup);
+
+  /// Linear least squares y = slope x + intercept over [first, last).
+  struct LineFit
+  {
+    double slope = 0, intercept = 0;
+  };
+  LineFit fit_line(const std::vector<double> &x, const std::vector<double> &y, std::size_t first, std::size_t last);
+
+  /// The longest contiguous run of samples where |values| <= limit and
+  /// mask is true; returns [start, end] times, both equal to NaN when none.
+  std::pair<double, double> longest_window(const std::vector<double> &time, const std::vector<double> &values,
+                                           const std::vector<bool> &mask, double limit);
+
+  /// Bridge output voltage to strain: quarter bridge with gauge factor GF,
+  /// excitation V_ex and amplifier gain G: eps = 4 V / (GF V_ex G) (small-strain
+  /// form, the one lab SHPB software uses).
+  double bridge_voltage_to_strain(double volts, double gauge_factor, double excitation_volts, double gain);
+} // namespace kolsky::analysis

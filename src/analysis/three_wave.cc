@@ -1,0 +1,180 @@
+#include <kolsky/analysis/three_wave.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <tuple>
+
+namespace kolsky::analysis
+{
+  double BarProperties::wave_speed() const
+  {
+    return std::sqrt(youngs_modulus / density);
+  }
+
+  double BarProperties::impedance() const
+  {
+    return density * wave_speed() * area;
+  }
+
+  double bridge_voltage_to_strain(double volts, double gauge_factor, double excitation_volts, double gain)
+  {
+    return 4.0 * volts / (gauge_factor * excitation_volts * gain);
+  }
+
+  LineFit fit_line(const std::vector<double> &x, const std::vector<double> &y, std::size_t first, std::size_t last)
+  {
+    if (last <= first + 1)
+      throw std::invalid_argument("a line fit needs at least two points");
+    const double n = double(last - first);
+    double mx = 0, my = 0;
+    for (std::size_t i = first; i < last; ++i)
+      mx += x[i], my += y[i];
+    mx /= n, my /= n;
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = first; i < last; ++i)
+      sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+    LineFit fit;
+    fit.slope = sxy / sxx;
+    fit.intercept = my - fit.slope * mx;
+    return fit;
+  }
+
+  std::pair<double, double> longest_window(const std::vector<double> &time, const std::vector<double> &values,
+                                           const std::vector<bool> &mask, double limit)
+  {
+    std::size_t best_first = 0, best_length = 0, run_first = 0, run_length = 0;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      {
+        if (mask[i] && std::abs(values[i]) <= limit)
+          {
+            if (run_length == 0)
+              run_first = i;
+            if (++run_length > best_length)
+              best_first = run_first, best_length = run_length;
+          }
+        else
+          run_length = 0;
+      }
+    if (best_length == 0)
+      return {std::nan(""), std::nan("")};
+    return {time[best_first], time[best_first + best_length - 1]};
+  }
+
+  namespace
+  {
+    /// Linear interpolation of a uniformly sampled signal at time t; 0 outside.
+    double sample(const std::vector<double> &signal, double t0, double dt, double t)
+    {
+      const double s = (t - t0) / dt;
+      if (s < 0 || s > double(signal.size() - 1))
+        return 0.0;
+      const auto i = std::min<std::size_t>(std::size_t(s), signal.size() - 2);
+      const double w = s - double(i);
+      return (1 - w) * signal[i] + w * signal[i + 1];
+    }
+  } // namespace
+
+  ThreeWaveResult analyse_three_waves(const GaugeRecord &record, const ThreeWaveSetup &setup)
+  {
+    const std::size_t n = record.time.size();
+    if (n < 8 || record.incident.size() != n || record.transmitted.size() != n)
+      throw std::invalid_argument("the gauge record needs time, incident and transmitted columns of equal length "
+                                  "(at least 8 samples)");
+    const double dt = (record.time.back() - record.time.front()) / double(n - 1);
+    for (std::size_t i = 1; i < n; ++i)
+      if (std::abs(record.time[i] - record.time[i - 1] - dt) > 1e-3 * dt)
+        throw std::invalid_argument("the gauge record is not uniformly sampled (sample " + std::to_string(i) +
+                                    "): resample it first");
+    const double t0 = record.time.front();
+    const double ca = setup.incident_bar.wave_speed(), cb = setup.transmitted_bar.wave_speed();
+    const double travel_a = setup.gauge_a_to_specimen / ca, travel_b = setup.gauge_b_to_specimen / cb;
+
+    // The incident front: the first sample above the threshold. Before the
+    // front can have come back from the specimen only the incident wave is
+    // at gauge A, so its peak is sought there.
+    double peak_in = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (record.time[i] - t0 < 2 * travel_a)
+        peak_in = std::max(peak_in, std::abs(record.incident[i]));
+    const std::size_t quiet = std::max<std::size_t>(2, n / 50);
+    double mean = 0, var = 0;
+    for (std::size_t i = 0; i < quiet; ++i)
+      mean += record.incident[i] / double(quiet);
+    for (std::size_t i = 0; i < quiet; ++i)
+      var += (record.incident[i] - mean) * (record.incident[i] - mean) / double(quiet);
+    const double threshold = std::max(setup.start_fraction * peak_in, 5 * std::sqrt(var));
+    std::size_t front = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::abs(record.incident[i]) > threshold)
+        {
+          front = i;
+          break;
+        }
+    if (front == n || peak_in == 0)
+      throw std::invalid_argument("no incident pulse found at gauge A: the record is flat");
+    // Step back to the foot of the front: the last sample at or below the
+    // noise level before the crossing.
+    while (front > 0 && std::abs(record.incident[front - 1] - mean) > 5 * std::sqrt(var) + 1e-9 * peak_in)
+      --front;
+    const double t_front = record.time[front > 0 ? front - 1 : 0];
+
+    ThreeWaveResult r;
+    r.gauge_a_front_time = t_front;
+    const double separation = 2 * travel_a; // incident and reflected parts at gauge A split here
+    const double end = std::min(record.time.back() - t_front - separation, record.time.back() - t_front - travel_a - travel_b);
+    if (end <= 0)
+      throw std::invalid_argument("the record ends before the reflected and transmitted waves are complete: record "
+                                  "longer, or check the gauge distances");
+    const double ea = setup.incident_bar.youngs_modulus * setup.incident_bar.area;
+    const double eb = setup.transmitted_bar.youngs_modulus * setup.transmitted_bar.area;
+    const double specimen = M_PI * setup.specimen_diameter * setup.specimen_thickness;
+    for (double tau = 0; tau <= end; tau += dt)
+      {
+        const double in = tau < separation ? sample(record.incident, t0, dt, t_front + tau) : 0.0;
+        const double re = sample(record.incident, t0, dt, t_front + separation + tau);
+        const double tr = sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau);
+        const double p1 = -ea * (in + re), p2 = -eb * tr;
+        r.time.push_back(tau);
+        r.incident.push_back(in);
+        r.reflected.push_back(re);
+        r.transmitted.push_back(tr);
+        r.force_incident_face.push_back(p1);
+        r.force_transmitted_face.push_back(p2);
+        r.tensile_stress.push_back(2 * 0.5 * (p1 + p2) / specimen);
+        const double sum = p1 + p2;
+        r.eta.push_back(sum != 0 ? 2 * (p1 - p2) / sum : std::nan(""));
+        r.xi.push_back(r.eta.back() / 4);
+      }
+    if (std::abs(sample(record.incident, t0, dt, t_front + separation - dt)) > 0.02 * peak_in)
+      r.warning = "the incident wave has not ended when its reflection reaches gauge A: the waves overlap and their "
+                  "separation is approximate; use a longer bar or a shorter pulse";
+
+    const auto peak = std::max_element(r.tensile_stress.begin(), r.tensile_stress.end());
+    const std::size_t ip = std::size_t(peak - r.tensile_stress.begin());
+    r.dynamic_tensile_strength = *peak;
+    r.time_of_peak = r.time[ip];
+    std::size_t i10 = ip, i90 = ip;
+    while (i10 > 0 && r.tensile_stress[i10 - 1] >= 0.1 * *peak)
+      --i10;
+    while (i90 > i10 && r.tensile_stress[i90 - 1] >= 0.9 * *peak)
+      --i90;
+    if (i90 < i10 + 2)
+      i90 = std::min(ip + 1, i10 + 2);
+    r.stress_rate_fit = fit_line(r.time, r.tensile_stress, i10, i90 + 1).slope;
+    r.stress_rate_secant = r.time_of_peak > 0 ? *peak / r.time_of_peak : std::nan("");
+    r.strain_rate = r.stress_rate_fit / setup.static_modulus;
+
+    // Equilibrium is judged only where the specimen is loaded: near zero force
+    // the ratio is noise.
+    const double loaded = 0.05 * 0.5 * (r.force_incident_face[ip] + r.force_transmitted_face[ip]);
+    std::vector<bool> mask(r.time.size());
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      mask[i] = 0.5 * (r.force_incident_face[i] + r.force_transmitted_face[i]) > loaded;
+    std::tie(r.eta_window_start, r.eta_window_end) = longest_window(r.time, r.eta, mask, setup.equilibrium_tolerance);
+    std::tie(r.xi_window_start, r.xi_window_end) = longest_window(r.time, r.xi, mask, setup.equilibrium_tolerance);
+    return r;
+  }
+} // namespace kolsky::analysis

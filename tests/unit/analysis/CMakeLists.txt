@@ -1,0 +1,1 @@
+kolsky_unit_test(NAME test_analysis SOURCES three_wave_test.cc fits_test.cc DEPENDS kolsky_analysis)

@@ -1,0 +1,122 @@
+#include <kolsky/analysis/three_wave.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace kolsky::analysis;
+
+namespace
+{
+  // A smooth pulse on [0, T]: sin^2, so that its slope is continuous.
+  double pulse(double t, double T)
+  {
+    return t <= 0 || t >= T ? 0.0 : std::pow(std::sin(M_PI * t / T), 2);
+  }
+
+  struct Synthetic
+  {
+    ThreeWaveSetup setup;
+    GaugeRecord record;
+    double amplitude = -400e-6; // incident strain (compression)
+    double T = 120e-6;          // incident duration
+    double t_start = 20e-6;     // incident front at gauge A
+    // The specimen passes on a fraction of the incident wave as a delayed
+    // copy; what it does not pass is reflected (equal bars).
+    double transmission = 0.3;
+    double delay = 10e-6;
+    double unbalance = 0.0; // extra reflected strain breaking equilibrium
+
+    double transmitted_at_face(double tau) const { return transmission * amplitude * pulse(tau - delay, T); }
+    double incident_at_face(double tau) const { return amplitude * pulse(tau, T); }
+    double reflected_at_face(double tau) const
+    {
+      return transmitted_at_face(tau) - incident_at_face(tau) + unbalance * amplitude * pulse(tau - delay, T);
+    }
+
+    void build()
+    {
+      setup.incident_bar.area = setup.transmitted_bar.area = M_PI * 0.025 * 0.025;
+      const double c = setup.incident_bar.wave_speed();
+      const double ta = setup.gauge_a_to_specimen / c, tb = setup.gauge_b_to_specimen / c;
+      const double dt = 0.1e-6;
+      for (double t = 0; t < 900e-6; t += dt)
+        {
+          record.time.push_back(t);
+          record.incident.push_back(incident_at_face(t - t_start) + reflected_at_face(t - t_start - 2 * ta));
+          record.transmitted.push_back(transmitted_at_face(t - t_start - ta - tb));
+        }
+    }
+  };
+} // namespace
+
+TEST(ThreeWave, RecoversKnownForcesInEquilibrium)
+{
+  Synthetic s;
+  s.build();
+  const auto r = analyse_three_waves(s.record, s.setup);
+  EXPECT_NEAR(r.gauge_a_front_time, s.t_start, 0.2e-6);
+  const double ea = s.setup.incident_bar.youngs_modulus * s.setup.incident_bar.area;
+  const double specimen = M_PI * 0.05 * 0.015;
+  double worst = 0, worst_t = 0;
+  for (std::size_t i = 0; i < r.time.size(); ++i)
+    {
+      const double p = -ea * s.transmitted_at_face(r.time[i]); // both faces carry the transmitted force
+      const double e = std::max(std::abs(r.force_incident_face[i] - p), std::abs(r.force_transmitted_face[i] - p));
+      if (e > worst)
+        worst = e, worst_t = r.time[i];
+    }
+  const double peak_force = -ea * s.transmission * s.amplitude;
+  EXPECT_LT(worst, 2e-3 * peak_force) << "at " << worst_t << " s";
+  EXPECT_NEAR(r.dynamic_tensile_strength, 2 * peak_force / specimen, 1e-3 * 2 * peak_force / specimen);
+  EXPECT_NEAR(r.time_of_peak, s.delay + s.T / 2, 0.2e-6);
+  // The least-squares line through sin^2(pi x / T) between its 10 % and 90 %
+  // points, x = (T/pi) asin(sqrt(0.1)) .. (T/pi) asin(sqrt(0.9)), integrated
+  // here on a fine grid independent of the record's sampling.
+  const double x0 = s.T / M_PI * std::asin(std::sqrt(0.1)), x1 = s.T / M_PI * std::asin(std::sqrt(0.9));
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
+  for (double x = x0; x <= x1; x += (x1 - x0) / 10000, ++m)
+    {
+      const double y = std::pow(std::sin(M_PI * x / s.T), 2);
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+  const double expected_rate = 2 * peak_force / specimen * (m * sxy - sx * sy) / (m * sxx - sx * sx);
+  EXPECT_NEAR(r.stress_rate_fit, expected_rate, 0.03 * expected_rate);
+  EXPECT_NEAR(r.strain_rate, r.stress_rate_fit / 42.3e9, 1e-12);
+  // In equilibrium the window covers the loaded part of the pulse.
+  EXPECT_LT(r.eta_window_start, s.delay + 0.1 * s.T);
+  EXPECT_GT(r.eta_window_end, s.delay + 0.9 * s.T);
+  EXPECT_TRUE(r.warning.empty()) << r.warning;
+}
+
+TEST(ThreeWave, MeasuresAKnownImbalance)
+{
+  Synthetic s;
+  s.unbalance = 0.06; // P1 = -EA(eps_in + eps_re) = P2 * (0.3 + 0.06) / 0.3 = 1.2 P2
+  s.build();
+  const auto r = analyse_three_waves(s.record, s.setup);
+  const std::size_t mid = std::size_t((s.delay + s.T / 2) / 0.1e-6);
+  // eta = 2 (P1 - P2) / (P1 + P2) = 2 (0.2) / 2.2
+  EXPECT_NEAR(r.eta[mid], 0.4 / 2.2, 1e-3);
+  EXPECT_NEAR(r.xi[mid], 0.1 / 2.2, 1e-3);
+  EXPECT_TRUE(std::isnan(r.eta_window_start)); // never within 5 %
+}
+
+TEST(ThreeWave, FlagsOverlappingWavesAndBadRecords)
+{
+  Synthetic s;
+  s.T = 400e-6; // longer than the 2 L_A / c = 289 us round trip
+  s.build();
+  EXPECT_FALSE(analyse_three_waves(s.record, s.setup).warning.empty());
+  GaugeRecord flat{{0, 1, 2, 3, 4, 5, 6, 7, 8}, std::vector<double>(9, 0.0), std::vector<double>(9, 0.0)};
+  EXPECT_THROW(analyse_three_waves(flat, s.setup), std::invalid_argument);
+  GaugeRecord uneven = s.record;
+  uneven.time[5] += 0.05e-6;
+  EXPECT_THROW(analyse_three_waves(uneven, s.setup), std::invalid_argument);
+}
+
+TEST(ThreeWave, BridgeConversion)
+{
+  // Quarter bridge, GF 2, 10 V, gain 100: 1 V is 4 / (2 * 10 * 100) = 2e-3 strain.
+  EXPECT_DOUBLE_EQ(bridge_voltage_to_strain(1.0, 2.0, 10.0, 100.0), 2e-3);
+}
