@@ -6,6 +6,7 @@
 #include <kolsky/version.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -22,6 +23,9 @@ namespace
         << "  kolsky --print-params SCENE                    every parameter of SCENE with its default\n"
         << "  kolsky --list-scenes                           the scenes this executable has\n"
         << "  kolsky csv RUN.h5 SERIES [OUT.csv]             a time series of run.h5 as CSV\n"
+        << "  kolsky analyze-shpb RECORD.csv SETUP.prm [--set ...]\n"
+        << "                                                 three-wave analysis of recorded gauge signals\n"
+        << "                                                 (SETUP.prm: `kolsky --print-params analyze_shpb`)\n"
         << "  kolsky --version | --help\n"
         << "exit codes: 0 done, 2 bad input, 3 run stopped early (results kept), 4 internal error\n"
         << "scenes:\n";
@@ -95,7 +99,19 @@ int main(int argc, char **argv)
   kolsky::scenes::Invocation invocation;
   for (int i = 0; i < argc; ++i)
     invocation.command_line += (i ? " " : "") + std::string(argv[i]);
-  for (std::size_t i = 0; i < args.size(); ++i)
+  std::size_t first_option = 0;
+  if (first == "analyze-shpb")
+    {
+      // The record is named on the command line; the rest is the
+      // analyze_shpb scene with Record/File set to it.
+      if (args.size() < 3)
+        return usage_error("analyze-shpb takes RECORD.csv SETUP.prm");
+      invocation.overrides.push_back("Scene=analyze_shpb");
+      invocation.overrides.push_back("Record/File=" + std::filesystem::absolute(args[1]).string());
+      invocation.parameter_file = args[2];
+      first_option = 3;
+    }
+  for (std::size_t i = first_option; i < args.size(); ++i)
     {
       if (args[i] == "--validate")
         invocation.validate_only = true;

@@ -19,9 +19,10 @@ namespace kolsky::analysis
     return density * wave_speed() * area;
   }
 
-  double bridge_voltage_to_strain(double volts, double gauge_factor, double excitation_volts, double gain)
+  double bridge_voltage_to_strain(double volts, double gauge_factor, double excitation_volts, double gain,
+                                  unsigned active_arms)
   {
-    return 4.0 * volts / (gauge_factor * excitation_volts * gain);
+    return 4.0 * volts / (double(active_arms) * gauge_factor * excitation_volts * gain);
   }
 
   LineFit fit_line(const std::vector<double> &x, const std::vector<double> &y, std::size_t first, std::size_t last)

@@ -1,3 +1,3 @@
 kolsky_add_module(NAME core
-  SOURCES parameters.cc
+  SOURCES parameters.cc csv_table.cc
   DEPENDS kolsky_io)

@@ -42,17 +42,25 @@ namespace kolsky::io
       void *data = nullptr;
     };
 
-    void set_string_attribute(hid_t object, const std::string &name, const std::string &value)
+    /// Variable-length UTF-8 strings: h5py reads them as str, h5dump as text.
+    hid_t utf8_string_type()
     {
       const hid_t type = H5Tcopy(H5T_C_S1);
-      H5Tset_size(type, std::max<std::size_t>(1, value.size()));
+      H5Tset_size(type, H5T_VARIABLE);
       H5Tset_cset(type, H5T_CSET_UTF8);
+      return type;
+    }
+
+    void set_string_attribute(hid_t object, const std::string &name, const std::string &value)
+    {
+      const hid_t type = utf8_string_type();
       const hid_t space = H5Screate(H5S_SCALAR);
       if (H5Aexists(object, name.c_str()) > 0)
         H5Adelete(object, name.c_str());
       const hid_t attr = check_id(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                                   "create attribute '" + name + "'");
-      check(H5Awrite(attr, type, value.empty() ? " " : value.c_str()), "write attribute '" + name + "'");
+      const char *data = value.c_str();
+      check(H5Awrite(attr, type, &data), "write attribute '" + name + "'");
       H5Aclose(attr);
       H5Sclose(space);
       H5Tclose(type);
@@ -69,12 +77,14 @@ namespace kolsky::io
       if (H5Aexists(object, name) <= 0)
         return {};
       const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
-      const hid_t type = H5Aget_type(attr);
-      std::string value(H5Tget_size(type), '\0');
-      H5Aread(attr, type, value.data()); // the file type: fixed-length UTF-8
+      const hid_t type = utf8_string_type();
+      char *data = nullptr;
+      std::string value;
+      if (H5Aread(attr, type, &data) >= 0 && data)
+        value = data;
+      H5free_memory(data);
       H5Tclose(type);
       H5Aclose(attr);
-      value.erase(std::find(value.begin(), value.end(), '\0'), value.end());
       return value;
     }
   } // namespace
@@ -205,9 +215,7 @@ namespace kolsky::io
   void ResultsFile::write_text(const std::string &dataset_path, const std::string &text)
   {
     const hid_t group = ensure_group(parent_of(dataset_path));
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5T_CSET_UTF8);
+    const hid_t type = utf8_string_type();
     const hid_t space = H5Screate(H5S_SCALAR);
     const hid_t ds = check_id(H5Dcreate2(file_, dataset_path.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
                                          H5P_DEFAULT),

@@ -14,6 +14,9 @@
 #if KOLSKY_HAVE_SCENE_shpb
 #  include <kolsky/scenes/shpb.h>
 #endif
+#if KOLSKY_HAVE_SCENE_analyze_shpb
+#  include <kolsky/scenes/analyze_shpb.h>
+#endif
 
 namespace kolsky::scenes
 {
@@ -29,6 +32,10 @@ namespace kolsky::scenes
 #endif
 #if KOLSKY_HAVE_SCENE_dem_lattice
       {"dem_lattice", "a bonded DEM packing or lattice loaded by platens or a velocity pulse", make_dem_lattice_scene},
+#endif
+#if KOLSKY_HAVE_SCENE_analyze_shpb
+      {"analyze_shpb", "three-wave analysis of recorded SHPB gauge signals (CSV), as `kolsky analyze-shpb`",
+       make_analyze_shpb_scene},
 #endif
 #if KOLSKY_HAVE_SCENE_specimen
       {"specimen", "builds a grain-based specimen (packing, grains, bonds) and saves it", make_specimen_scene},

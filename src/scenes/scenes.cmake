@@ -1,4 +1,5 @@
 # Each scene: kolsky_scene(NAME <name> SOURCES <files> MODULES <modules it uses>)
+kolsky_scene(NAME analyze_shpb SOURCES analyze_shpb.cc MODULES analysis)
 # kolsky_scene(NAME bar_wave SOURCES bar_wave.cc MODULES fem)
 # kolsky_scene(NAME dem_lattice SOURCES dem_lattice.cc MODULES dem)
 # kolsky_scene(NAME specimen SOURCES specimen.cc MODULES dem grains)

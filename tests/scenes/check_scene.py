@@ -9,6 +9,7 @@ EXPECTED holds one check a line ('#' starts a comment):
     <summary.key>  ~   VALUE  RELTOL    |value - VALUE| <= RELTOL * |VALUE|
     <summary.key>  ==  VALUE  ABSTOL    |value - VALUE| <= ABSTOL
     <summary.key>  is  TEXT             a string (or true/false) equals TEXT
+    (list elements are key.0, key.1, ...)
     exit           CODE                 the run's exit code (default 0)
     stderr         TEXT...              stderr contains TEXT (the rest of the line)
     set            PATH=VALUE           passed as --set PATH=VALUE
@@ -26,9 +27,12 @@ import sys
 def lookup(summary, key):
     node = summary
     for part in key.split('.'):
-        if not isinstance(node, dict) or part not in node:
+        if isinstance(node, list) and part.isdigit() and int(part) < len(node):
+            node = node[int(part)]  # a list element: key.0, key.1, ...
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
             raise KeyError(key)
-        node = node[part]
     return node
 
 

@@ -83,8 +83,10 @@ namespace kolsky::analysis
   std::pair<double, double> longest_window(const std::vector<double> &time, const std::vector<double> &values,
                                            const std::vector<bool> &mask, double limit);
 
-  /// Bridge output voltage to strain: quarter bridge with gauge factor GF,
-  /// excitation V_ex and amplifier gain G: eps = 4 V / (GF V_ex G) (small-strain
-  /// form, the one lab SHPB software uses).
-  double bridge_voltage_to_strain(double volts, double gauge_factor, double excitation_volts, double gain);
+  /// Bridge output voltage to strain for a Wheatstone bridge with N active
+  /// arms (1 quarter, 2 half, 4 full), gauge factor GF, excitation V_ex and
+  /// amplifier gain G: eps = 4 V / (N GF V_ex G), the small-strain form lab
+  /// SHPB software uses.
+  double bridge_voltage_to_strain(double volts, double gauge_factor, double excitation_volts, double gain,
+                                  unsigned active_arms = 1);
 } // namespace kolsky::analysis

@@ -1,0 +1,53 @@
+#include <kolsky/analysis/three_wave_io.h>
+
+namespace kolsky::analysis
+{
+  using dealii::Patterns::Double;
+
+  void ThreeWaveParameters::declare(core::ParameterSet &prm)
+  {
+    auto section = prm.subsection("Three-wave analysis");
+    prm.declare("Start fraction", "0.005", Double(1e-9, 0.5),
+                "The incident front at gauge A is where |strain| first exceeds this fraction of the incident "
+                "peak (or five standard deviations of the pre-trigger noise, if larger), stepped back to the "
+                "last quiet sample.");
+    prm.declare("Equilibrium tolerance", "0.05", Double(1e-6, 1),
+                "Limit on |eta| = |2 (P1 - P2) / (P1 + P2)| and on |xi| = |eta| / 4 for the equilibrium "
+                "windows (the paper uses 5 %).");
+  }
+
+  void ThreeWaveParameters::parse(const core::ParameterSet &prm, ThreeWaveSetup &setup)
+  {
+    auto section = prm.subsection("Three-wave analysis");
+    setup.start_fraction = prm.get_double("Start fraction");
+    setup.equilibrium_tolerance = prm.get_double("Equilibrium tolerance");
+  }
+
+  void write_three_wave(const ThreeWaveResult &r, io::ResultsFile &results, io::Summary &summary)
+  {
+    auto &series = results.create_series("three_wave", {{"time", "s"},
+                                                        {"incident_strain", "1"},
+                                                        {"reflected_strain", "1"},
+                                                        {"transmitted_strain", "1"},
+                                                        {"force_incident_face", "N"},
+                                                        {"force_transmitted_face", "N"},
+                                                        {"tensile_stress", "Pa"},
+                                                        {"eta", "1"},
+                                                        {"xi", "1"}});
+    for (std::size_t i = 0; i < r.time.size(); ++i)
+      series.append({r.time[i], r.incident[i], r.reflected[i], r.transmitted[i], r.force_incident_face[i],
+                     r.force_transmitted_face[i], r.tensile_stress[i], r.eta[i], r.xi[i]});
+    summary.set("dynamic_tensile_strength_Pa", r.dynamic_tensile_strength);
+    summary.set("time_of_peak_s", r.time_of_peak);
+    summary.set("stress_rate_Pa_per_s", r.stress_rate_fit);
+    summary.set("three_wave.stress_rate_secant_Pa_per_s", r.stress_rate_secant);
+    summary.set("strain_rate_per_s", r.strain_rate);
+    summary.set("equilibrium_window_s", std::vector<double>{r.eta_window_start, r.eta_window_end});
+    summary.set("equilibrium_window_xi_s", std::vector<double>{r.xi_window_start, r.xi_window_end});
+    summary.set("three_wave.incident_front_at_gauge_A_s", r.gauge_a_front_time);
+    summary.set("three_wave.time_origin", "incident front at the specimen face");
+    summary.set("three_wave.force_convention", "compression positive");
+    if (!r.warning.empty())
+      summary.set("three_wave.warning", r.warning);
+  }
+} // namespace kolsky::analysis
