@@ -58,9 +58,18 @@ namespace kolsky::core
       return best.empty() ? "" : "; did you mean '" + best + "'?";
     }
 
-    std::string flatten(std::string s)
+    /// deal.II's pattern description, as the end of a sentence: "a floating
+    /// point number v such that 0 <= v" rather than "A floating point number v
+    /// such that 0 <= v <= MAX_DOUBLE".
+    std::string describe(const dealii::Patterns::PatternBase &pattern)
     {
+      std::string s = pattern.description(dealii::Patterns::PatternBase::OutputStyle::Text);
       std::replace(s.begin(), s.end(), '\n', ' ');
+      for (const std::string unbounded : {" <= MAX_DOUBLE", " <= MAX_INT", "-MAX_DOUBLE <= ", "-MAX_INT <= "})
+        for (auto at = s.find(unbounded); at != std::string::npos; at = s.find(unbounded))
+          s.erase(at, unbounded.size());
+      if (!s.empty())
+        s[0] = char(std::tolower(s[0]));
       return s;
     }
   } // namespace
@@ -270,9 +279,7 @@ namespace kolsky::core
         }
       const std::string full = (key.empty() ? "" : key + "/") + s.entry;
       if (!declaration->second.pattern->match(s.value))
-        throw InputError(where + full + " = '" + s.value + "': expected " +
-                         flatten(declaration->second.pattern->description(
-                           dealii::Patterns::PatternBase::OutputStyle::Text)));
+        throw InputError(where + full + " = '" + s.value + "': expected " + describe(*declaration->second.pattern));
       if (!from_command_line)
         {
           const auto [it, fresh] = set_lines_.emplace(full, s.line);
@@ -323,6 +330,13 @@ namespace kolsky::core
   double ParameterSet::get_double(const std::string &entry) const
   {
     return prm_.get_double(entry);
+  }
+
+  double ParameterSet::get_positive(const std::string &entry) const
+  {
+    const double v = prm_.get_double(entry);
+    require(v > 0, entry, "expected a positive number");
+    return v;
   }
 
   long ParameterSet::get_integer(const std::string &entry) const

@@ -68,11 +68,11 @@ namespace kolsky::scenes
           time_ = table_.column_index(prm.get("Time column"), file_);
           incident_ = table_.column_index(prm.get("Incident column"), file_);
           transmitted_ = table_.column_index(prm.get("Transmitted column"), file_);
-          time_scale_ = prm.get_double("Time scale");
+          time_scale_ = prm.get_positive("Time scale");
           volts_ = prm.get("Signal units") == "volts";
-          gauge_factor_ = prm.get_double("Gauge factor");
-          excitation_ = prm.get_double("Bridge excitation");
-          gain_ = prm.get_double("Amplifier gain");
+          gauge_factor_ = prm.get_positive("Gauge factor");
+          excitation_ = prm.get_positive("Bridge excitation");
+          gain_ = prm.get_positive("Amplifier gain");
           arms_ = unsigned(prm.get_integer("Active arms"));
           sign_ = prm.get("Compression sign") == "positive" ? -1.0 : 1.0;
           const auto &t = table_.columns[time_];
@@ -83,21 +83,21 @@ namespace kolsky::scenes
         }
         {
           auto specimen = prm.subsection("Specimen");
-          setup_.specimen_diameter = prm.get_double("Diameter");
-          setup_.specimen_thickness = prm.get_double("Thickness");
-          setup_.static_modulus = prm.get_double("Static modulus");
+          setup_.specimen_diameter = prm.get_positive("Diameter");
+          setup_.specimen_thickness = prm.get_positive("Thickness");
+          setup_.static_modulus = prm.get_positive("Static modulus");
         }
         {
           auto bars = prm.subsection("Bars");
-          const double d = prm.get_double("Diameter");
+          const double d = prm.get_positive("Diameter");
           for (auto *bar : {&setup_.incident_bar, &setup_.transmitted_bar})
             {
-              bar->youngs_modulus = prm.get_double("Young's modulus");
-              bar->density = prm.get_double("Density");
+              bar->youngs_modulus = prm.get_positive("Young's modulus");
+              bar->density = prm.get_positive("Density");
               bar->area = prm.get("Cross section") == "round" ? M_PI * d * d / 4 : d * setup_.specimen_thickness;
             }
-          setup_.gauge_a_to_specimen = prm.get_double("Gauge A to specimen");
-          setup_.gauge_b_to_specimen = prm.get_double("Gauge B to specimen");
+          setup_.gauge_a_to_specimen = prm.get_positive("Gauge A to specimen");
+          setup_.gauge_b_to_specimen = prm.get_positive("Gauge B to specimen");
         }
         analysis::ThreeWaveParameters::parse(prm, setup_);
       }

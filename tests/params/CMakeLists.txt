@@ -1,3 +1,17 @@
-# Parameter-file tests: every file in params/ validates; bad input gives its
-# one-line message and exit code 2.
+# Parameter-file tests.
+# 1. Every file in params/ and examples/ passes `kolsky --validate` (for the
+#    scenes this build has).
+file(GLOB_RECURSE shipped_prm_files CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/params/*.prm ${CMAKE_SOURCE_DIR}/examples/*.prm)
+foreach(prm IN LISTS shipped_prm_files)
+  file(STRINGS ${prm} scene_line REGEX "^[ \t]*set[ \t]+Scene[ \t]*=")
+  string(REGEX REPLACE ".*=[ \t]*([A-Za-z0-9_]+).*" "\\1" scene "${scene_line}")
+  if(scene IN_LIST KOLSKY_SCENES)
+    file(RELATIVE_PATH name ${CMAKE_SOURCE_DIR} ${prm})
+    add_test(NAME params.validate.${name} COMMAND kolsky --validate ${prm})
+  endif()
+endforeach()
+
+# 2. Bad input: each case is a parameter file (or a good one with --set
+#    changes) whose .expected names the exit code 2 and the one-line message.
 include(${CMAKE_CURRENT_SOURCE_DIR}/param_tests.cmake)

@@ -1,8 +1,13 @@
 # Scene regression tests: a parameter file plus the numbers its summary must
 # reach (from theory or an independent reference), checked by check_scene.py.
-# kolsky_scene_test(NAME <test> SCENE <scene> [PRM <file>] [TIMEOUT s])
+# kolsky_scene_test(NAME <test> SCENE <scene> [PRM <file>] [TIMEOUT s] [PREFIX p])
+# runs <PRM, default <NAME>.prm> and checks <NAME>.expected, both beside the
+# CMakeLists.txt that calls it; the test is called <PREFIX, default scene>.<NAME>.
 function(kolsky_scene_test)
-  cmake_parse_arguments(T "" "NAME;SCENE;PRM;TIMEOUT" "" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;SCENE;PRM;TIMEOUT;PREFIX" "" ${ARGN})
+  if(NOT T_PREFIX)
+    set(T_PREFIX scene)
+  endif()
   if(NOT T_SCENE IN_LIST KOLSKY_SCENES)
     return()
   endif()
@@ -12,11 +17,11 @@ function(kolsky_scene_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 900)
   endif()
-  add_test(NAME scene.${T_NAME}
-    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_scene.py
+  add_test(NAME ${T_PREFIX}.${T_NAME}
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_SOURCE_DIR}/tests/scenes/check_scene.py
             $<TARGET_FILE:kolsky> ${T_PRM} ${CMAKE_CURRENT_SOURCE_DIR}/${T_NAME}.expected
             ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME})
-  set_tests_properties(scene.${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  set_tests_properties(${T_PREFIX}.${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/scene_tests.cmake)

@@ -105,6 +105,9 @@ namespace kolsky::core
 
     std::string get(const std::string &entry) const;
     double get_double(const std::string &entry) const;
+    /// get_double, and InputError unless the value is > 0 (deal.II's Double
+    /// pattern has only inclusive bounds).
+    double get_positive(const std::string &entry) const;
     long get_integer(const std::string &entry) const;
     bool get_bool(const std::string &entry) const;
     /// A comma-separated list of doubles.
