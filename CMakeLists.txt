@@ -34,8 +34,15 @@ add_custom_target(kolsky_version_header
 
 # kolsky_add_module(NAME <module> SOURCES ... [DEPENDS ...])
 # One static library a module, include/kolsky/<module> mirrored by src/<module>.
+# A module whose kolsky_* dependencies are not all built is left out.
 function(kolsky_add_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPENDS" ${ARGN})
+  foreach(dep IN LISTS M_DEPENDS)
+    if(dep MATCHES "^kolsky_" AND NOT TARGET ${dep})
+      message(STATUS "Module ${M_NAME} left out: it needs ${dep}")
+      return()
+    endif()
+  endforeach()
   add_library(kolsky_${M_NAME} STATIC ${M_SOURCES})
   target_include_directories(kolsky_${M_NAME} PUBLIC
     ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)

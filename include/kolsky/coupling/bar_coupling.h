@@ -1,0 +1,86 @@
+#pragma once
+
+// The one place where the FEM bars and the DEM specimen meet (SPEC 3.3).
+// Each coupled bar end face is a flat rigid DEM wall. The wall's contact
+// force goes back into the bar at the same time level with the opposite
+// sign, through the FE shape functions at the load points (the contact
+// centroid for the plane-stress strip; the line of contact r in [0, t/2] for
+// the axisymmetric bar; the end node for the rod), and the wall moves with
+// the FE interpolation of the face at those same points, so that the work
+// through the interface is one product seen from both sides.
+
+#include <kolsky/dem/model.h>
+#include <kolsky/fem/bar.h>
+
+#include <string>
+#include <vector>
+
+namespace kolsky::coupling
+{
+  /// A bar end face coupled to an externally driven DEM wall. The bar's axis
+  /// is the global x axis: its axial displacement is the wall's x offset.
+  struct FaceLink
+  {
+    fem::Bar *bar = nullptr;
+    unsigned face = 0;     ///< 0: x = 0 end of the bar, 1: x = length
+    std::size_t wall = 0;  ///< the DEM wall (WallDrive::external)
+    std::string name;      ///< "incident" / "transmitted", in messages and results
+  };
+
+  /// Interface bookkeeping of one link [SI]. Forces are on the bar, +x.
+  struct InterfaceRecord
+  {
+    double force = 0;          ///< axial force the specimen exerts on the bar face at the last step [N]
+    double impulse_on_bar = 0; ///< time integral of that force [N s]
+    double impulse_on_dem = 0; ///< time integral of the wall force on the particles [N s]
+    double work_bar_side = 0;  ///< 1/2 (F^n + F^n+1) (u^n+1 - u^n), u the FE face motion at the load points [J]
+    double work_dem_side = 0;  ///< the DEM wall's own account of the work done on the particles [J]
+  };
+
+  /// Steps DEM and bars together with one common step, in the order of SPEC
+  /// 3.3: half-kick both, drift both, faces -> walls, DEM forces, wall forces
+  /// -> faces, FE forces, half-kick both. The DEM may be `dormant` (not
+  /// integrated, faces not coupled) while no wave has reached the specimen.
+  class BarSpecimenCoupling
+  {
+  public:
+    BarSpecimenCoupling(dem::Model &model, std::vector<FaceLink> links);
+
+    /// The common stable step: the DEM's, each bar's, and each interface's
+    /// (the face nodes' lumped mass against the bar stiffness plus the summed
+    /// normal stiffness of the wall contacts that can act on them).
+    double stable_time_step();
+    /// Which component limits it, as a sentence.
+    std::string stable_time_step_limiter();
+    /// core::InputError naming the limiting component when dt is too large.
+    void check_time_step(double dt);
+
+    /// One coupled step of dt. The bars must have been initialised.
+    void step(double dt);
+    /// Steps only the bars (the DEM is at rest and the walls untouched).
+    void step_bars_only(double dt);
+
+    const std::vector<InterfaceRecord> &interfaces() const { return records_; }
+    const std::vector<FaceLink> &links() const { return links_; }
+    double time() const { return time_; }
+
+    /// Axial momentum of a bar, sum of M_i v_i over axial dofs [N s].
+    static double bar_momentum(const fem::Bar &bar);
+    /// x momentum of the DEM particles [N s].
+    static double dem_momentum(const dem::Model &model);
+
+  private:
+    void push_faces();
+    void pull_forces(double dt);
+    double interface_stiffness(const FaceLink &link) const;
+
+    dem::Model &model_;
+    std::vector<FaceLink> links_;
+    std::vector<InterfaceRecord> records_;
+    std::vector<std::vector<std::pair<double, double>>> points_; // load points (lateral, weight) a link
+    std::vector<double> last_u_;
+    std::vector<double> last_dem_work_;
+    double time_ = 0;
+    bool forces_started_ = false;
+  };
+} // namespace kolsky::coupling

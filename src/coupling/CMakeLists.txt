@@ -1,0 +1,3 @@
+kolsky_add_module(NAME coupling
+  SOURCES bar_coupling.cc
+  DEPENDS kolsky_dem kolsky_fem)

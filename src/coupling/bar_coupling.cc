@@ -1,0 +1,299 @@
+#include <kolsky/core/input_error.h>
+#include <kolsky/coupling/bar_coupling.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace kolsky::coupling
+{
+  namespace
+  {
+    /// Distinct bars of the links, in link order (a bar with both faces
+    /// coupled is stepped once).
+    std::vector<fem::Bar *> distinct_bars(const std::vector<FaceLink> &links)
+    {
+      std::vector<fem::Bar *> bars;
+      for (const auto &l : links)
+        if (std::find(bars.begin(), bars.end(), l.bar) == bars.end())
+          bars.push_back(l.bar);
+      return bars;
+    }
+
+    /// Lateral points and weights at which a face force enters the bar. The
+    /// 2D disc touches the bar face along a line through the thickness t of
+    /// the specimen, centred on the axis: for the axisymmetric bar that line
+    /// covers r in [0, t/2] with a uniform load per unit length; for the
+    /// plane-stress strip (whose thickness is the specimen's) the force acts
+    /// at the centroid of the wall contacts; for the rod there is one node.
+    std::vector<std::pair<double, double>> load_points(const FaceLink &link, double centroid, double thickness)
+    {
+      switch (link.bar->settings().model)
+        {
+          case fem::BarModel::fem1d:
+            return {{0.0, 1.0}};
+          case fem::BarModel::fem2d:
+            return {{std::clamp(centroid, -link.bar->settings().diameter / 2, link.bar->settings().diameter / 2), 1.0}};
+          case fem::BarModel::axisymmetric:
+            {
+              const int n = 8;
+              const double half = std::min(thickness / 2, link.bar->settings().diameter / 2);
+              std::vector<std::pair<double, double>> points;
+              for (int k = 0; k < n; ++k)
+                points.emplace_back(half * (k + 0.5) / n, 1.0 / n);
+              return points;
+            }
+        }
+      return {{0.0, 1.0}};
+    }
+
+    /// The face's FE shape functions at a lateral coordinate, as (face node,
+    /// weight) pairs: the face nodes are ordered by lateral coordinate, p + 1
+    /// Gauss-Lobatto nodes an element edge with shared end nodes, so the trace
+    /// of FE_Q on the face is the 1-D Lagrange basis on an edge's nodes.
+    std::vector<std::pair<unsigned, double>> face_shape_functions(const fem::Bar &bar, unsigned face, double lateral)
+    {
+      const unsigned n = bar.face_n_nodes(face);
+      if (n == 1)
+        return {{0u, 1.0}};
+      const unsigned p = bar.settings().degree;
+      const unsigned edges = (n - 1) / p;
+      unsigned e = 0;
+      while (e + 1 < edges && lateral > bar.face_node_lateral(face, (e + 1) * p))
+        ++e;
+      std::vector<std::pair<unsigned, double>> weights;
+      for (unsigned a = 0; a <= p; ++a)
+        {
+          const double xa = bar.face_node_lateral(face, e * p + a);
+          double w = 1.0;
+          for (unsigned b = 0; b <= p; ++b)
+            if (b != a)
+              {
+                const double xb = bar.face_node_lateral(face, e * p + b);
+                w *= (lateral - xb) / (xa - xb);
+              }
+          weights.emplace_back(e * p + a, w);
+        }
+      return weights;
+    }
+
+    /// Displacement and velocity of the face where the load acts: the load
+    /// points' weighted sum of the FE interpolation. Moving the rigid wall
+    /// with exactly this motion makes the wall's work F du equal to the work
+    /// of the distributed nodal forces on the bar.
+    std::pair<double, double> face_motion(const fem::Bar &bar, unsigned face,
+                                          const std::vector<std::pair<double, double>> &points)
+    {
+      double u = 0, v = 0;
+      for (const auto &[lateral, weight] : points)
+        for (const auto &[k, n] : face_shape_functions(bar, face, lateral))
+          {
+            u += weight * n * bar.face_node_displacement(face, k);
+            v += weight * n * bar.face_node_velocity(face, k);
+          }
+      return {u, v};
+    }
+  } // namespace
+
+  BarSpecimenCoupling::BarSpecimenCoupling(dem::Model &model, std::vector<FaceLink> links)
+    : model_(model), links_(std::move(links)), records_(links_.size()), points_(links_.size()),
+      last_u_(links_.size(), 0.0), last_dem_work_(links_.size(), 0.0)
+  {
+    for (const auto &l : links_)
+      {
+        if (!l.bar || l.face > 1 || l.wall >= model_.wall_count())
+          throw std::invalid_argument("coupling: a face link names no bar, a face other than 0 or 1, or no wall");
+        if (model_.wall_spec(l.wall).drive != dem::WallDrive::external)
+          throw std::invalid_argument("coupling: the wall of link '" + l.name + "' is not externally driven");
+      }
+    for (std::size_t k = 0; k < links_.size(); ++k)
+      {
+        last_dem_work_[k] = model_.wall_work(links_[k].wall);
+        points_[k] = load_points(links_[k], 0.0, model_.thickness());
+      }
+  }
+
+  double BarSpecimenCoupling::interface_stiffness(const FaceLink &link) const
+  {
+    // Every wall contact has k_n = 2 t E_wall (PFC rule with L = R, A = 2 R t).
+    // The count is bounded by the particles that fit side by side on the
+    // face, so that the bound holds however the specimen crushes.
+    const auto &p = model_.particles();
+    double r_min = INFINITY;
+    for (const double r : p.radius)
+      r_min = std::min(r_min, r);
+    const double width = link.bar->settings().diameter;
+    const double count = std::max<double>(double(model_.wall_contact_count(link.wall)), std::ceil(width / (2 * r_min)));
+    return count * 2 * model_.thickness() * model_.wall_spec(link.wall).modulus;
+  }
+
+  double BarSpecimenCoupling::stable_time_step()
+  {
+    double dt = model_.stable_time_step();
+    for (const fem::Bar *bar : distinct_bars(links_))
+      dt = std::min(dt, bar->stable_time_step());
+    for (const auto &l : links_)
+      {
+        double m = INFINITY;
+        for (unsigned k = 0; k < l.bar->face_n_nodes(l.face); ++k)
+          m = std::min(m, l.bar->face_node_mass(l.face, k));
+        const double lambda = l.bar->largest_eigenvalue() + interface_stiffness(l) / m;
+        dt = std::min(dt, l.bar->settings().safety_factor * 2 / std::sqrt(lambda));
+      }
+    return dt;
+  }
+
+  std::string BarSpecimenCoupling::stable_time_step_limiter()
+  {
+    std::ostringstream out;
+    const double dem_dt = model_.stable_time_step();
+    double best = dem_dt;
+    out << "the DEM specimen (" << model_.stable_time_step_limiter() << ")";
+    for (const fem::Bar *bar : distinct_bars(links_))
+      if (bar->stable_time_step() < best)
+        {
+          best = bar->stable_time_step();
+          out.str("");
+          out << "the " << bar->name() << " bar (largest eigenvalue of its M^-1 K)";
+        }
+    for (const auto &l : links_)
+      {
+        double m = INFINITY;
+        for (unsigned k = 0; k < l.bar->face_n_nodes(l.face); ++k)
+          m = std::min(m, l.bar->face_node_mass(l.face, k));
+        const double dt = l.bar->settings().safety_factor * 2 /
+                          std::sqrt(l.bar->largest_eigenvalue() + interface_stiffness(l) / m);
+        if (dt < best)
+          {
+            best = dt;
+            out.str("");
+            out << "the " << l.name << " interface (wall contact stiffness " << interface_stiffness(l)
+                << " N/m on face nodes of " << m << " kg)";
+          }
+      }
+    return out.str();
+  }
+
+  void BarSpecimenCoupling::check_time_step(double dt)
+  {
+    const double stable = stable_time_step();
+    if (dt > stable)
+      {
+        std::ostringstream out;
+        out << "the time step " << dt << " s is above the stable step " << stable << " s of the coupled system, "
+            << "limited by " << stable_time_step_limiter() << ": lower the time step or set it to 0 (automatic)";
+        throw core::InputError(out.str());
+      }
+  }
+
+  void BarSpecimenCoupling::push_faces()
+  {
+    for (std::size_t k = 0; k < links_.size(); ++k)
+      {
+        const auto [u, v] = face_motion(*links_[k].bar, links_[k].face, points_[k]);
+        model_.set_wall_state(links_[k].wall, {u, 0.0}, {v, 0.0});
+      }
+  }
+
+  void BarSpecimenCoupling::pull_forces(double dt)
+  {
+    for (std::size_t k = 0; k < links_.size(); ++k)
+      {
+        const FaceLink &l = links_[k];
+        const dem::Vec2 f = model_.wall_force(l.wall); // force of the particles on the wall
+        // The force enters the bar at the load points the wall moved with in
+        // this step, so that the work on both sides is the same product.
+        if (forces_started_)
+          for (const auto &[lateral, weight] : points_[k])
+            l.bar->add_face_force(l.face, lateral, weight * f.x);
+        const double u = face_motion(*l.bar, l.face, points_[k]).first;
+        InterfaceRecord &r = records_[k];
+        if (forces_started_)
+          {
+            r.impulse_on_bar += 0.5 * (r.force + f.x) * dt;
+            // The particles feel -f; velocity Verlet applies the trapezoid.
+            r.impulse_on_dem -= 0.5 * (r.force + f.x) * dt;
+            r.work_bar_side += 0.5 * (r.force + f.x) * (u - last_u_[k]);
+          }
+        r.force = f.x;
+        r.work_dem_side = model_.wall_work(l.wall) - last_dem_work_[k];
+        last_u_[k] = u;
+
+        // Where the next step's load acts: the centroid of the contact forces
+        // across the face, from their moment about the wall's centre
+        // (M = -(y_c - y_0) F_x when F_y is small).
+        const auto &spec = model_.wall_spec(l.wall);
+        const dem::Vec2 centre{0.5 * (spec.a.x + spec.b.x) + model_.wall_offset(l.wall).x,
+                               0.5 * (spec.a.y + spec.b.y) + model_.wall_offset(l.wall).y};
+        const double centroid = std::abs(f.x) > 0 ? centre.y - model_.wall_moment(l.wall, centre) / f.x : 0.0;
+        points_[k] = load_points(l, centroid, model_.thickness());
+      }
+    forces_started_ = true;
+  }
+
+  void BarSpecimenCoupling::step(double dt)
+  {
+    const auto bars = distinct_bars(links_);
+    if (!forces_started_)
+      {
+        // Start the interface account at the current state. The bars' own
+        // accelerations (from their last compute_forces) hold no interface
+        // force, so the coupling starts with the specimen at rest and not
+        // pressed against the faces; the DEM forces of this configuration
+        // open the first step.
+        push_faces();
+        model_.compute_forces();
+        for (std::size_t k = 0; k < links_.size(); ++k)
+          last_dem_work_[k] = model_.wall_work(links_[k].wall);
+        pull_forces(dt); // records, applies nothing before forces_started_
+      }
+    model_.half_kick(dt);
+    for (fem::Bar *bar : bars)
+      bar->half_kick(dt);
+    model_.drift(dt);
+    for (fem::Bar *bar : bars)
+      bar->drift(dt);
+    push_faces();
+    model_.compute_forces();
+    pull_forces(dt);
+    for (fem::Bar *bar : bars)
+      bar->compute_forces(bar->time());
+    model_.half_kick(dt);
+    for (fem::Bar *bar : bars)
+      bar->half_kick(dt);
+    time_ += dt;
+  }
+
+  void BarSpecimenCoupling::step_bars_only(double dt)
+  {
+    for (fem::Bar *bar : distinct_bars(links_))
+      {
+        bar->half_kick(dt);
+        bar->drift(dt);
+        bar->compute_forces(bar->time());
+        bar->half_kick(dt);
+      }
+    time_ += dt;
+  }
+
+  double BarSpecimenCoupling::bar_momentum(const fem::Bar &bar)
+  {
+    const auto &m = bar.lumped_mass();
+    auto &self = const_cast<fem::Bar &>(bar); // velocity() has no const overload
+    const auto &v = self.velocity();
+    double p = 0;
+    for (unsigned i = 0; i < m.size(); ++i)
+      if (bar.dof_component(i) == 0)
+        p += m[i] * v[i];
+    return p;
+  }
+
+  double BarSpecimenCoupling::dem_momentum(const dem::Model &model)
+  {
+    const auto &p = model.particles();
+    double sum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      sum += p.mass[i] * p.vx[i];
+    return sum;
+  }
+} // namespace kolsky::coupling

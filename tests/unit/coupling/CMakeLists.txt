@@ -1,0 +1,1 @@
+kolsky_unit_test(NAME test_coupling SOURCES bar_coupling_test.cc DEPENDS kolsky_coupling)
