@@ -5,6 +5,10 @@
 #include <kolsky/scenes/frame.h>
 #include <kolsky/version.h>
 
+#if KOLSKY_HAVE_DEM
+#  include <kolsky/dem/benchmark.h>
+#endif
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +30,8 @@ namespace
         << "  kolsky analyze-shpb RECORD.csv SETUP.prm [--set ...]\n"
         << "                                                 three-wave analysis of recorded gauge signals\n"
         << "                                                 (SETUP.prm: `kolsky --print-params analyze_shpb`)\n"
+        << "  kolsky bench dem [--particles N] [--steps S] [--threads T]\n"
+        << "                                                 DEM step speed on a bonded hexagonal lattice\n"
         << "  kolsky --version | --help\n"
         << "exit codes: 0 done, 2 bad input, 3 run stopped early (results kept), 4 internal error\n"
         << "scenes:\n";
@@ -36,6 +42,47 @@ namespace
   {
     std::cerr << "kolsky: error: " << message << " (kolsky --help shows the usage)" << std::endl;
     return kolsky::core::exit_input_error;
+  }
+
+  /// `kolsky bench MODULE [--name value ...]`: prints `name = value unit` lines.
+  int bench(const std::vector<std::string> &args)
+  {
+    if (args.size() < 2)
+      return usage_error("bench takes a module name: dem");
+#if KOLSKY_HAVE_DEM
+    if (args[1] == "dem")
+      {
+        kolsky::dem::BenchmarkOptions options;
+        for (std::size_t i = 2; i < args.size(); i += 2)
+          {
+            if (i + 1 >= args.size())
+              return usage_error("bench dem: " + args[i] + " needs a value");
+            unsigned long value = 0;
+            try
+              {
+                std::size_t used = 0;
+                value = std::stoul(args[i + 1], &used);
+                if (used != args[i + 1].size() || value == 0)
+                  throw std::invalid_argument("");
+              }
+            catch (const std::exception &)
+              {
+                return usage_error("bench dem: " + args[i] + " '" + args[i + 1] + "': expected a positive whole number");
+              }
+            if (args[i] == "--particles")
+              options.particles = value;
+            else if (args[i] == "--steps")
+              options.steps = unsigned(value);
+            else if (args[i] == "--threads")
+              options.threads = unsigned(value);
+            else
+              return usage_error("bench dem: unknown option '" + args[i] + "'; expected --particles, --steps or --threads");
+          }
+        kolsky::dem::run_benchmark(options, std::cout);
+        return kolsky::core::exit_ok;
+      }
+#endif
+    return usage_error("bench: no benchmark '" + args[1] + "' in this build; expected: dem");
   }
 
   int export_csv(const std::vector<std::string> &args)
@@ -95,6 +142,8 @@ int main(int argc, char **argv)
     }
   if (first == "csv")
     return export_csv(args);
+  if (first == "bench")
+    return bench(args);
 
   kolsky::scenes::Invocation invocation;
   for (int i = 0; i < argc; ++i)

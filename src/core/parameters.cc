@@ -249,6 +249,18 @@ namespace kolsky::core
     prm_.declare_entry(entry, default_value, pattern, documentation);
   }
 
+  std::string ParameterSet::preview(const std::string &entry, const std::string &fallback) const
+  {
+    if (!preview_)
+      return fallback;
+    std::string value = fallback;
+    for (const auto *list : {&preview_->statements(), &preview_->overrides()})
+      for (const auto &s : *list)
+        if (s.subsections == path_ && s.entry == entry)
+          value = s.value;
+    return value;
+  }
+
   void ParameterSet::parse(const ParameterFile &file)
   {
     file_ = &file;

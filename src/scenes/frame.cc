@@ -132,6 +132,7 @@ namespace kolsky::scenes
         }
       auto prepared = std::unique_ptr<Prepared>(
         new Prepared{std::move(file), core::ParameterSet("scene '" + scene_name + "'"), info->make(), {}});
+      prepared->prm.attach(prepared->file);
       FrameSettings::declare(prepared->prm, scene_name);
       prepared->scene->declare_parameters(prepared->prm);
       prepared->prm.parse(prepared->file);

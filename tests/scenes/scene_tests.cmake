@@ -1,2 +1,8 @@
 # One line a scene test: kolsky_scene_test(NAME <test> SCENE <scene>)
 kolsky_scene_test(NAME analyze_shpb_synthetic SCENE analyze_shpb)
+kolsky_scene_test(NAME dem_lattice_compression SCENE dem_lattice)
+kolsky_scene_test(NAME dem_lattice_tension SCENE dem_lattice)
+kolsky_scene_test(NAME bar_wave_fem1d SCENE bar_wave)
+kolsky_scene_test(NAME bar_wave_axisymmetric SCENE bar_wave)
+kolsky_scene_test(NAME bar_wave_striker SCENE bar_wave)
+kolsky_scene_test(NAME bar_wave_unstable_dt SCENE bar_wave)

@@ -95,6 +95,14 @@ namespace kolsky::core
 
     void declare(const std::string &entry, const std::string &default_value,
                  const dealii::Patterns::PatternBase &pattern, const std::string &documentation);
+
+    /// The file about to be parsed, attached before the declarations so that
+    /// a component can shape its declarations by a value in it (the mineral
+    /// list declares one subsection a mineral).
+    void attach(const ParameterFile &file) { preview_ = &file; }
+    /// The raw value the attached file (or a --set override) gives the entry
+    /// of the current subsection, or `fallback` when there is none.
+    std::string preview(const std::string &entry, const std::string &fallback) const;
     /// Whether the current subsection path exists in the declarations.
     bool has_subsection(const std::string &name) const;
 
@@ -153,5 +161,6 @@ namespace kolsky::core
     std::map<std::string, std::map<std::string, Declaration>> declared_; // path key -> entry -> decl
     std::map<std::string, unsigned> set_lines_; // "path/entry" -> line
     const ParameterFile *file_ = nullptr;
+    const ParameterFile *preview_ = nullptr;
   };
 } // namespace kolsky::core

@@ -1,0 +1,6 @@
+kolsky_add_module(NAME dem
+  SOURCES model.cc model_io.cc lattice.cc benchmark.cc
+  DEPENDS kolsky_core kolsky_io)
+# sqrt without the errno branch (the result bits are the same: IEEE sqrt is
+# correctly rounded either way).
+target_compile_options(kolsky_dem PRIVATE -fno-math-errno)

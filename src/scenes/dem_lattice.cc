@@ -1,0 +1,419 @@
+// A bonded DEM lattice in a box, loaded by platens, by held rows or by a
+// velocity pulse: drives the whole DEM engine without the bars, and carries
+// the lattice theory to check it against.
+#include <kolsky/core/input_error.h>
+#include <kolsky/dem/lattice.h>
+#include <kolsky/dem/model.h>
+#include <kolsky/scenes/dem_lattice.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+namespace kolsky::scenes
+{
+  namespace
+  {
+    using dealii::Patterns::Anything;
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    using dealii::Patterns::Selection;
+
+    enum class Loading
+    {
+      platen_compression,
+      row_tension,
+      velocity_pulse
+    };
+
+    class DemLatticeScene : public Scene
+    {
+    public:
+      void declare_parameters(core::ParameterSet &prm) const override
+      {
+        {
+          auto s = prm.subsection("Lattice");
+          prm.declare("Packing", "hexagonal", Selection("hexagonal|square"),
+                      "hexagonal: rows along x, each touching its neighbours at 0, 60, 120 deg; square: a square grid.");
+          prm.declare("Columns", "20", Integer(1), "Particles a row.");
+          prm.declare("Rows", "20", Integer(2), "Rows of particles.");
+          prm.declare("Particle radius", "1e-4", Double(0), "R of every disk, m.");
+          prm.declare("Density", "2650", Double(0), "Density of the disks, kg/m^3.");
+          prm.declare("Thickness", "2e-4", Double(0), "Out-of-plane thickness t of the model, m.");
+          prm.declare("Mineral name", "quartz", Anything(), "Name of the one mineral (messages and summary).");
+          prm.declare("Seed", "1", Integer(0), "Seed of the strength draws.");
+        }
+        {
+          auto s = prm.subsection("Contact");
+          prm.declare("Linear modulus", "95e9", Double(0), "E_c of the linear part, k_n = 2 min(R) t E_c / (R1+R2), Pa.");
+          prm.declare("Linear stiffness ratio", "1.0", Double(0), "k_n / k_s of the linear part.");
+          prm.declare("Friction", "0.13", Double(0), "Coulomb coefficient mu of the linear part.");
+          prm.declare("Bond modulus", "95e9", Double(0), "E of the parallel bond, Pa.");
+          prm.declare("Bond stiffness ratio", "1.0", Double(0), "kbar_n / kbar_s of the bond.");
+          prm.declare("Friction angle", "7.5", Double(0, 89), "phi of the bond's shear envelope, degrees.");
+          prm.declare("Cohesion", "196e6", Double(0), "Mean bond cohesion c, Pa.");
+          prm.declare("Cohesion std", "0", Double(0), "Standard deviation of c, Pa.");
+          prm.declare("Tensile strength", "105e6", Double(0), "Mean bond tensile strength sigma_t, Pa.");
+          prm.declare("Tensile strength std", "0", Double(0), "Standard deviation of sigma_t, Pa.");
+          prm.declare("Beta", "1.0", Double(0), "Weight of the bending moment in the bond's normal stress.");
+        }
+        {
+          auto s = prm.subsection("Loading");
+          prm.declare("Mode", "platen compression", Selection("platen compression|row tension|velocity pulse"),
+                      "platen compression: rigid walls above and below move towards each other; row tension: the "
+                      "top and bottom rows are held in y (free in x) and pulled apart; velocity pulse: the left "
+                      "column is driven in x by a sin^2 velocity pulse, then held still.");
+          prm.declare("Velocity", "0.05", Double(0), "Speed of each platen or held row, m/s.");
+          prm.declare("Hold rows laterally", "true", Bool(),
+                      "row tension: hold the pulled rows in x and in rotation as well (clamped grips); false leaves "
+                      "them free in x and rotation.");
+          prm.declare("Pulse velocity", "0.01", Double(0), "Peak of the pulse, m/s.");
+          prm.declare("Pulse duration", "2e-6", Double(0), "Length of the sin^2 pulse, s.");
+          prm.declare("Platen modulus", "200e9", Double(0), "E of the platen contacts (k_n = 2 t E), Pa.");
+          prm.declare("Platen friction", "0.0", Double(0), "Friction coefficient of the platens.");
+        }
+        {
+          auto s = prm.subsection("Integration");
+          prm.declare("End time", "5e-5", Double(0), "Simulated time, s.");
+          prm.declare("Time step", "0", Double(0), "dt, s; 0 takes the stable step. A larger one than stable is refused.");
+          prm.declare("Safety factor", "0.8", Double(0, 1), "dt_stable = safety x min(sqrt(m/sum k), sqrt(I/sum k_rot)).");
+          prm.declare("Local damping", "0.0", Double(0, 1), "PFC local damping alpha (0.7 for quasi-static runs).");
+          prm.declare("Viscous damping", "0.0", Double(0, 1), "Critical damping ratio of every contact.");
+          prm.declare("Stop after failure", "true", Bool(),
+                      "End the run when the load has fallen below half its peak after bonds broke.");
+        }
+        {
+          auto s = prm.subsection("DEM output");
+          prm.declare("Sample interval", "0", Double(0), "Time between rows of the time series, s; 0 = every 100 steps.");
+          prm.declare("Checkpoint interval", "0", Double(0), "Simulated time between checkpoints, s; 0 = none.");
+          prm.declare("Restart from", "", Anything(),
+                      "A checkpoint (from 'Checkpoint interval') to continue from instead of building the lattice.");
+        }
+      }
+
+      void parse_parameters(const core::ParameterSet &prm_in) override
+      {
+        auto &prm = const_cast<core::ParameterSet &>(prm_in);
+        {
+          auto s   = prm.subsection("Lattice");
+          hex_     = prm.get("Packing") == "hexagonal";
+          columns_ = std::size_t(prm.get_integer("Columns"));
+          rows_    = std::size_t(prm.get_integer("Rows"));
+          radius_  = prm.get_double("Particle radius");
+          density_ = prm.get_double("Density");
+          thick_   = prm.get_double("Thickness");
+          mineral_ = prm.get("Mineral name");
+          seed_    = std::uint64_t(prm.get_integer("Seed"));
+          prm.require(density_ > 0, "Density", "a positive density in kg/m^3");
+          prm.require(radius_ > 0, "Particle radius", "a positive radius in m");
+          prm.require(thick_ > 0, "Thickness", "a positive thickness in m");
+          prm.require(columns_ * rows_ <= 5000000, "Rows", "at most 5 million particles (Columns x Rows)");
+        }
+        {
+          auto s = prm.subsection("Contact");
+          dem::ContactClassParameters &c = params_.transgranular[0];
+          c.name                   = mineral_;
+          c.linear_modulus         = prm.get_double("Linear modulus");
+          c.linear_stiffness_ratio = prm.get_double("Linear stiffness ratio");
+          c.friction               = prm.get_double("Friction");
+          c.bond_modulus           = prm.get_double("Bond modulus");
+          c.bond_stiffness_ratio   = prm.get_double("Bond stiffness ratio");
+          c.friction_angle         = prm.get_double("Friction angle");
+          c.cohesion_mean          = prm.get_double("Cohesion");
+          c.cohesion_std           = prm.get_double("Cohesion std");
+          c.tensile_mean           = prm.get_double("Tensile strength");
+          c.tensile_std            = prm.get_double("Tensile strength std");
+          params_.beta             = prm.get_double("Beta");
+          prm.require(c.linear_stiffness_ratio > 0, "Linear stiffness ratio", "a positive ratio k_n/k_s");
+          prm.require(c.bond_stiffness_ratio > 0, "Bond stiffness ratio", "a positive ratio kbar_n/kbar_s");
+          prm.require(c.bond_modulus > 0, "Bond modulus", "a positive modulus in Pa (the lattice is bonded)");
+          prm.require(c.tensile_mean > 0, "Tensile strength", "a positive strength in Pa");
+          prm.require(c.cohesion_mean > 0, "Cohesion", "a positive cohesion in Pa");
+          params_.intergranular = c;
+        }
+        {
+          auto s = prm.subsection("Loading");
+          const std::string m = prm.get("Mode");
+          loading_ = m == "platen compression" ? Loading::platen_compression
+                     : m == "row tension"      ? Loading::row_tension
+                                               : Loading::velocity_pulse;
+          velocity_       = prm.get_double("Velocity");
+          hold_lateral_   = prm.get_bool("Hold rows laterally");
+          pulse_v_        = prm.get_double("Pulse velocity");
+          pulse_t_        = prm.get_double("Pulse duration");
+          platen_modulus_ = prm.get_double("Platen modulus");
+          platen_mu_      = prm.get_double("Platen friction");
+          prm.require(platen_modulus_ > 0, "Platen modulus", "a positive modulus in Pa");
+          if (loading_ == Loading::velocity_pulse)
+            prm.require(pulse_t_ > 0, "Pulse duration", "a positive duration in s");
+        }
+        {
+          auto s   = prm.subsection("Integration");
+          end_     = prm.get_double("End time");
+          dt_      = prm.get_double("Time step");
+          safety_  = prm.get_double("Safety factor");
+          damping_ = prm.get_double("Local damping");
+          viscous_ = prm.get_double("Viscous damping");
+          stop_after_failure_ = prm.get_bool("Stop after failure");
+          prm.require(end_ > 0, "End time", "a positive time in s");
+          prm.require(safety_ > 0, "Safety factor", "a factor in (0, 1]");
+        }
+        {
+          auto s      = prm.subsection("DEM output");
+          sample_     = prm.get_double("Sample interval");
+          checkpoint_ = prm.get_double("Checkpoint interval");
+          restart_    = prm.get("Restart from").empty() ? "" : prm.get_input_file("Restart from");
+        }
+      }
+
+      void run(RunContext &ctx) override
+      {
+        dem::ModelOptions o;
+        o.thickness       = thick_;
+        o.local_damping   = damping_;
+        o.viscous_damping = viscous_;
+        o.safety          = safety_;
+        o.loading_axis    = loading_ == Loading::velocity_pulse ? 0.0 : 90.0;
+        o.threads         = ctx.threads;
+        dem::Model model(o, params_);
+        dem::LatticeLayout l = hex_ ? dem::add_hexagonal_lattice(model, columns_, rows_, radius_, density_)
+                                    : dem::add_square_lattice(model, columns_, rows_, radius_, density_);
+        const std::size_t bonds = model.bond_touching_pairs(1e-6 * radius_, params_, seed_);
+        std::size_t wall_top = 0, wall_bottom = 0;
+        const dem::Particles &p = model.particles();
+        if (loading_ == Loading::platen_compression)
+          {
+            dem::WallSpec w;
+            w.modulus  = platen_modulus_;
+            w.friction = platen_mu_;
+            w.a = {l.x_min - radius_, l.y_max}, w.b = {l.x_max + radius_, l.y_max}, w.name = "top platen";
+            wall_top = model.add_wall(w);
+            w.a = {l.x_min - radius_, l.y_min}, w.b = {l.x_max + radius_, l.y_min}, w.name = "bottom platen";
+            wall_bottom = model.add_wall(w);
+            model.set_wall_velocity(wall_top, {0, -velocity_});
+            model.set_wall_velocity(wall_bottom, {0, velocity_});
+          }
+        else if (loading_ == Loading::row_tension)
+          {
+            // clamped grips hold rotation too: a corner disk with one bond
+            // into the lattice could otherwise balance its moment only by
+            // bending that bond
+            const std::uint8_t mask = hold_lateral_ ? dem::fix_all : dem::fix_y;
+            for (std::size_t q : l.top_row)
+              model.fix_particle(q, mask, 0, velocity_, 0);
+            for (std::size_t q : l.bottom_row)
+              model.fix_particle(q, mask, 0, -velocity_, 0);
+          }
+        else
+          for (std::size_t q : l.left_column)
+            model.fix_particle(q, dem::fix_all, 0, 0, 0);
+        if (!restart_.empty())
+          model.load_checkpoint(restart_);
+
+        const double stable = model.stable_time_step();
+        const double dt     = dt_ > 0 ? dt_ : stable;
+        model.check_time_step(dt, "time step (Integration/Time step)");
+        model.compute_forces();
+
+        // rows away from the loaded ones, for the strain
+        auto row_mean_y = [&](std::size_t row) {
+          double s = 0;
+          for (std::size_t i = 0; i < columns_; ++i)
+            s += p.y[l.first + row * columns_ + i];
+          return s / double(columns_);
+        };
+        const std::size_t r_lo = loading_ == Loading::platen_compression ? std::min<std::size_t>(2, rows_ / 4) : 0;
+        const std::size_t r_hi = rows_ - 1 - r_lo;
+        const double h0        = row_mean_y(r_hi) - row_mean_y(r_lo);
+        // Width carried by a row pair: the span of its load-carrying bonds,
+        // (2C - 1) R for the hexagonal packing, 2 C R for the square one.
+        const double width = hex_ ? double(2 * columns_ - 1) * radius_ : double(2 * columns_) * radius_;
+
+        auto &energy_series = ctx.results.create_series(
+          "dem_energy", {{"time", "s"}, {"kinetic", "J"}, {"strain_linear", "J"}, {"strain_bond", "J"},
+                         {"slip_work", "J"}, {"damping_work", "J"}, {"broken_bond_energy", "J"},
+                         {"input_work", "J"}, {"residual", "J"}});
+        auto &load_series = ctx.results.create_series(
+          "dem_loading", {{"time", "s"}, {"force_top", "N"}, {"force_bottom", "N"}, {"stress", "Pa"},
+                          {"strain", "1"}, {"cracks_tension", "1"}, {"cracks_shear", "1"}, {"probe_velocity", "m/s"}});
+
+        const std::size_t probe = loading_ == Loading::velocity_pulse ? l.right_column[l.right_column.size() / 2]
+                                                                      : l.first;
+        double peak_stress = 0, peak_time = 0, peak_strain = 0, probe_peak = 0, probe_time = 0;
+        double first_crack_time = -1;
+        // least-squares slope of stress vs strain over the rising part
+        double sxx = 0, sxy = 0;
+        std::size_t fit_points = 0;
+        double next_sample = 0, next_checkpoint = checkpoint_ > 0 ? model.time() + checkpoint_ : 0;
+        const std::uint64_t every = sample_ > 0 ? 0 : 100;
+        std::uint64_t step = 0;
+        std::string stop_reason = "end time";
+        while (model.time() < end_ - 0.5 * dt)
+          {
+            RunContext::throw_if_stop_requested();
+            if (loading_ == Loading::velocity_pulse)
+              {
+                const double tt = model.time() + dt;
+                const double v  = tt < pulse_t_ ? pulse_v_ * std::pow(std::sin(M_PI * tt / pulse_t_), 2) : 0.0;
+                for (std::size_t q : l.left_column)
+                  model.fix_particle(q, dem::fix_all, v, 0, 0);
+              }
+            model.step(dt);
+            ++step;
+
+            double f_top = 0, f_bottom = 0;
+            if (loading_ == Loading::platen_compression)
+              f_top = model.wall_force(wall_top).y, f_bottom = -model.wall_force(wall_bottom).y;
+            else if (loading_ == Loading::row_tension)
+              {
+                for (std::size_t q : l.top_row)
+                  f_top -= p.fy[q]; // the holder pulls with minus the contact force
+                for (std::size_t q : l.bottom_row)
+                  f_bottom += p.fy[q];
+              }
+            else
+              for (std::size_t q : l.left_column)
+                f_top -= p.fx[q];
+            const double stress = 0.5 * (f_top + f_bottom) / (width * thick_);
+            const double strain = h0 > 0 ? std::fabs(row_mean_y(r_hi) - row_mean_y(r_lo) - h0) / h0 : 0.0;
+            if (stress > peak_stress)
+              peak_stress = stress, peak_time = model.time(), peak_strain = strain;
+            if (model.cracks().empty() && strain > 0)
+              sxx += strain * strain, sxy += strain * stress, ++fit_points;
+            if (first_crack_time < 0 && !model.cracks().empty())
+              first_crack_time = model.cracks().front().time;
+            if (std::fabs(p.vx[probe]) > probe_peak)
+              probe_peak = std::fabs(p.vx[probe]), probe_time = model.time();
+
+            const bool sample = every ? (step % every == 0) : (model.time() >= next_sample);
+            if (sample)
+              {
+                if (!every)
+                  next_sample += sample_;
+                const dem::Energies e = model.energies();
+                if (!std::isfinite(e.kinetic_translational))
+                  throw core::RunAborted("dem_lattice: the kinetic energy became NaN at t = " +
+                                         std::to_string(model.time()) + " s");
+                energy_series.append({model.time(), e.kinetic_translational + e.kinetic_rotational,
+                                      e.strain_linear, e.strain_bond, e.slip_work,
+                                      e.local_damping_work + e.viscous_damping_work, e.broken_bond_energy,
+                                      e.input_work(), e.residual()});
+                std::size_t shear = 0;
+                for (const auto &c : model.cracks())
+                  shear += c.shear;
+                load_series.append({model.time(), f_top, f_bottom, stress, strain,
+                                    double(model.cracks().size() - shear), double(shear), p.vx[probe]});
+                ctx.results.flush_if_due();
+              }
+            if (checkpoint_ > 0 && model.time() >= next_checkpoint)
+              {
+                model.save_checkpoint((ctx.output_folder / "dem_checkpoint.bin").string());
+                next_checkpoint += checkpoint_;
+              }
+            if (stop_after_failure_ && loading_ != Loading::velocity_pulse && !model.cracks().empty() &&
+                stress < 0.5 * peak_stress)
+              {
+                stop_reason = "load fell below half its peak after failure";
+                break;
+              }
+          }
+
+        model.write_cracks(ctx.results, "/dem/cracks");
+        ctx.results.flush();
+
+        // lattice theory (affine deformation of the bonded lattice, SPEC 2.3 stiffness rule)
+        const dem::ContactClassParameters &c = params_.transgranular[0];
+        const double kn_b = dem::pfc_normal_stiffness(c.bond_modulus, radius_, radius_, thick_);
+        const double ks_b = kn_b / c.bond_stiffness_ratio;
+        const double kn_c = dem::pfc_normal_stiffness(c.linear_modulus, radius_, radius_, thick_);
+        const double ks_c = kn_c / c.linear_stiffness_ratio;
+        const double kn = kn_b + (loading_ == Loading::platen_compression ? kn_c : 0.0);
+        const double ks = ks_b + (loading_ == Loading::platen_compression ? ks_c : 0.0);
+        const double mass = p.mass[l.first];
+        double modulus = 0, nu = 0, peak_theory = 0, c_p = 0;
+        if (hex_)
+          {
+            modulus     = 2 * std::sqrt(3.0) * kn * (kn + ks) / (3 * kn + ks) / thick_;
+            nu          = (kn - ks) / (3 * kn + ks);
+            // 60/120-degree bonds reach sigma_t: F_n = kn 2R (3 - nu)/4 eps
+            peak_theory = 4 * modulus * c.tensile_mean * thick_ / (kn_b * (3 - nu));
+            c_p         = radius_ * std::sqrt(3 * (3 * kn + ks) / (2 * mass));
+          }
+        else
+          {
+            modulus     = kn / thick_;
+            peak_theory = c.tensile_mean;
+            c_p         = 2 * radius_ * std::sqrt(kn / mass);
+          }
+        const dem::Energies e = model.energies();
+        std::size_t shear = 0, tg = 0;
+        for (const auto &cr : model.cracks())
+          shear += cr.shear, tg += cr.transgranular;
+        auto &s = ctx.summary;
+        s.set("lattice.packing", hex_ ? "hexagonal" : "square");
+        s.set("lattice.particles", p.size());
+        s.set("lattice.contacts", model.contacts().size());
+        s.set("lattice.bonds", bonds);
+        s.set("lattice.height_m", l.y_max - l.y_min);
+        s.set("lattice.width_m", l.x_max - l.x_min);
+        s.set("time_step.stable_s", stable);
+        s.set("time_step.used_s", dt);
+        s.set("time_step.limiter", model.stable_time_step_limiter());
+        s.set("run.steps", std::int64_t(step));
+        s.set("run.end_time_s", model.time());
+        s.set("run.stop_reason", stop_reason);
+        s.set("run.threads", std::int64_t(model.threads()));
+        s.set("run.rebuilds", std::int64_t(model.rebuild_count()));
+        s.set("response.peak_stress_Pa", peak_stress);
+        s.set("response.peak_time_s", peak_time);
+        s.set("response.strain_at_peak", peak_strain);
+        s.set("response.modulus_Pa", sxx > 0 && fit_points > 10 ? sxy / sxx : 0.0);
+        s.set("response.first_crack_time_s", first_crack_time);
+        s.set("theory.modulus_Pa", modulus);
+        s.set("theory.poisson_ratio", nu);
+        s.set("theory.peak_stress_Pa", peak_theory);
+        s.set("theory.p_wave_speed_m_per_s", c_p);
+        if (loading_ == Loading::velocity_pulse)
+          {
+            const double distance = p.x[probe] - p.x[l.left_column[l.left_column.size() / 2]];
+            // the pulse peak leaves the driven column at half the pulse duration
+            s.set("pulse.probe_peak_time_s", probe_time);
+            s.set("pulse.probe_peak_velocity_m_per_s", probe_peak);
+            s.set("pulse.wave_speed_m_per_s", distance / (probe_time - 0.5 * pulse_t_));
+            s.set("pulse.distance_m", distance);
+          }
+        s.set("cracks.total", model.cracks().size());
+        s.set("cracks.tension", model.cracks().size() - shear);
+        s.set("cracks.shear", shear);
+        s.set("cracks.transgranular", tg);
+        s.set("energy.kinetic_J", e.kinetic_translational + e.kinetic_rotational);
+        s.set("energy.strain_linear_J", e.strain_linear);
+        s.set("energy.strain_bond_J", e.strain_bond);
+        s.set("energy.slip_work_J", e.slip_work);
+        s.set("energy.damping_work_J", e.local_damping_work + e.viscous_damping_work);
+        s.set("energy.broken_bond_J", e.broken_bond_energy);
+        s.set("energy.input_work_J", e.input_work());
+        s.set("energy.residual_J", e.residual());
+        s.set("energy.relative_residual", e.input_work() > 0 ? std::fabs(e.residual()) / e.input_work() : 0.0);
+      }
+
+    private:
+      bool hex_ = true;
+      std::size_t columns_ = 20, rows_ = 20;
+      double radius_ = 1e-4, density_ = 2650, thick_ = 2e-4;
+      std::string mineral_;
+      std::uint64_t seed_ = 1;
+      dem::ContactParameters params_;
+      Loading loading_ = Loading::platen_compression;
+      double velocity_ = 0.05, pulse_v_ = 0.01, pulse_t_ = 2e-6, platen_modulus_ = 200e9, platen_mu_ = 0;
+      double end_ = 5e-5, dt_ = 0, safety_ = 0.8, damping_ = 0, viscous_ = 0;
+      bool stop_after_failure_ = true, hold_lateral_ = true;
+      double sample_ = 0, checkpoint_ = 0;
+      std::string restart_;
+    };
+  } // namespace
+
+  std::unique_ptr<Scene> make_dem_lattice_scene() { return std::make_unique<DemLatticeScene>(); }
+} // namespace kolsky::scenes

@@ -1,0 +1,5 @@
+kolsky_unit_test(NAME test_dem_kernels SOURCES kernels_test.cc DEPENDS kolsky_dem)
+kolsky_unit_test(NAME test_dem_model SOURCES model_test.cc DEPENDS kolsky_dem)
+add_executable(kolsky_dem_bench bench_main.cc)
+target_link_libraries(kolsky_dem_bench kolsky_dem)
+kolsky_setup_target(kolsky_dem_bench)
