@@ -1,14 +1,17 @@
 cmake_minimum_required(VERSION 3.16)
 
+# Release unless asked otherwise: deal.II's own initialisation would pick
+# Debug (-O0, every assertion), some fifty times slower.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release or Debug)" FORCE)
+endif()
+
 # deal.II sets the compiler and its flags; it must be found before project().
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR} /usr/share/cmake/deal.II)
 deal_ii_initialize_cached_variables()
 
 project(kolsky VERSION 0.1.0 LANGUAGES CXX)
-
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release or Debug)" FORCE)
-endif()
+message(STATUS "Kolsky build type: ${CMAKE_BUILD_TYPE}")
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)

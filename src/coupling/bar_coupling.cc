@@ -2,6 +2,7 @@
 #include <kolsky/coupling/bar_coupling.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -247,20 +248,34 @@ namespace kolsky::coupling
           last_dem_work_[k] = model_.wall_work(links_[k].wall);
         pull_forces(dt); // records, applies nothing before forces_started_
       }
+    using clock = std::chrono::steady_clock;
+    auto since = [](clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); };
+    auto t0 = clock::now();
     model_.half_kick(dt);
-    for (fem::Bar *bar : bars)
-      bar->half_kick(dt);
     model_.drift(dt);
+    timing_.dem += since(t0);
+    t0 = clock::now();
     for (fem::Bar *bar : bars)
-      bar->drift(dt);
+      {
+        bar->half_kick(dt);
+        bar->drift(dt);
+      }
+    timing_.bars += since(t0);
     push_faces();
+    t0 = clock::now();
     model_.compute_forces();
+    timing_.dem += since(t0);
     pull_forces(dt);
+    t0 = clock::now();
     for (fem::Bar *bar : bars)
-      bar->compute_forces(bar->time());
+      {
+        bar->compute_forces(bar->time());
+        bar->half_kick(dt);
+      }
+    timing_.bars += since(t0);
+    t0 = clock::now();
     model_.half_kick(dt);
-    for (fem::Bar *bar : bars)
-      bar->half_kick(dt);
+    timing_.dem += since(t0);
     time_ += dt;
   }
 

@@ -1,6 +1,6 @@
 kolsky_add_module(NAME dem
-  SOURCES model.cc model_io.cc lattice.cc benchmark.cc
-  DEPENDS kolsky_core kolsky_io)
+  SOURCES model.cc model_io.cc lattice.cc benchmark.cc measurement.cc
+  DEPENDS kolsky_core kolsky_io Eigen3::Eigen)
 # sqrt without the errno branch (the result bits are the same: IEEE sqrt is
 # correctly rounded either way).
 target_compile_options(kolsky_dem PRIVATE -fno-math-errno)

@@ -1,3 +1,3 @@
 kolsky_add_module(NAME io
-  SOURCES results_file.cc summary.cc
+  SOURCES results_file.cc summary.cc vtu.cc
   DEPENDS kolsky::hdf5)

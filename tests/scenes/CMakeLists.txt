@@ -25,3 +25,11 @@ function(kolsky_scene_test)
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/scene_tests.cmake)
+
+# A running scene killed with SIGKILL leaves a readable run.h5.
+if(dem_lattice IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.killed_run_keeps_its_results
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/kill_dem_lattice.prm ${CMAKE_CURRENT_BINARY_DIR}/killed)
+  set_tests_properties(scene.killed_run_keeps_its_results PROPERTIES TIMEOUT 400)
+endif()

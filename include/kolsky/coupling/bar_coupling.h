@@ -61,6 +61,12 @@ namespace kolsky::coupling
     void step_bars_only(double dt);
 
     const std::vector<InterfaceRecord> &interfaces() const { return records_; }
+    /// Wall-clock seconds spent in the DEM and in the bars by step().
+    struct Timing
+    {
+      double dem = 0, bars = 0;
+    };
+    const Timing &timing() const { return timing_; }
     const std::vector<FaceLink> &links() const { return links_; }
     double time() const { return time_; }
 
@@ -82,5 +88,6 @@ namespace kolsky::coupling
     std::vector<double> last_dem_work_;
     double time_ = 0;
     bool forces_started_ = false;
+    Timing timing_;
   };
 } // namespace kolsky::coupling

@@ -1,0 +1,9 @@
+kolsky_unit_test(NAME test_fem_bar
+  SOURCES bar_test.cc
+  DEPENDS kolsky_fem)
+kolsky_unit_test(NAME test_fem_dispersion
+  SOURCES dispersion_test.cc
+  DEPENDS kolsky_fem Eigen3::Eigen)
+kolsky_unit_test(NAME test_fem_pulse
+  SOURCES pulse_test.cc
+  DEPENDS kolsky_fem)
