@@ -124,6 +124,8 @@ namespace kolsky::analysis
 
     ThreeWaveResult r;
     r.gauge_a_front_time = t_front;
+    r.incident_impedance = setup.incident_bar.impedance();
+    r.transmitted_impedance = setup.transmitted_bar.impedance();
     const double separation = 2 * travel_a; // incident and reflected parts at gauge A split here
     const double end = std::min(record.time.back() - t_front - separation, record.time.back() - t_front - travel_a - travel_b);
     if (end <= 0)

@@ -1,5 +1,8 @@
 #include <kolsky/analysis/three_wave_io.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace kolsky::analysis
 {
   using dealii::Patterns::Double;
@@ -45,6 +48,26 @@ namespace kolsky::analysis
     summary.set("equilibrium_window_s", std::vector<double>{r.eta_window_start, r.eta_window_end});
     summary.set("equilibrium_window_xi_s", std::vector<double>{r.xi_window_start, r.xi_window_end});
     summary.set("three_wave.incident_front_at_gauge_A_s", r.gauge_a_front_time);
+    // How much of the incident pulse comes back and goes on: energy ratios
+    // of the waves (sum of squared strain times impedance).
+    double e_in = 0, e_re = 0, e_tr = 0, p_in = 0, p_re = 0, p_tr = 0;
+    for (std::size_t i = 0; i < r.time.size(); ++i)
+      {
+        e_in += r.incident[i] * r.incident[i];
+        e_re += r.reflected[i] * r.reflected[i];
+        e_tr += r.transmitted[i] * r.transmitted[i];
+        p_in = std::max(p_in, std::abs(r.incident[i]));
+        p_re = std::max(p_re, std::abs(r.reflected[i]));
+        p_tr = std::max(p_tr, std::abs(r.transmitted[i]));
+      }
+    if (e_in > 0)
+      {
+        summary.set("three_wave.reflected_peak_ratio", p_re / p_in);
+        summary.set("three_wave.transmitted_peak_ratio", p_tr / p_in);
+        summary.set("three_wave.reflected_energy_ratio", e_re / e_in);
+        summary.set("three_wave.transmitted_energy_ratio",
+                    e_tr * r.transmitted_impedance / (e_in * r.incident_impedance));
+      }
     summary.set("three_wave.time_origin", "incident front at the specimen face");
     summary.set("three_wave.force_convention", "compression positive");
     if (!r.warning.empty())

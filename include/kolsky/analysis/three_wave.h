@@ -55,6 +55,7 @@ namespace kolsky::analysis
     std::vector<double> xi;                     // (1/2)(s1-s2)/(s1+s2) = eta/4
 
     double gauge_a_front_time = 0;   // s, incident front at gauge A (record time)
+    double incident_impedance = 0, transmitted_impedance = 0; // rho c A of the bars, kg/s
     double dynamic_tensile_strength = 0; // Pa, peak of sigma
     double time_of_peak = 0;         // s
     double stress_rate_fit = 0;      // Pa/s, linear fit of sigma between 10 % and 90 % of the peak
