@@ -1,0 +1,737 @@
+// The split Hopkinson pressure bar with a grain-based DEM disc: the
+// project's main scene (SPEC 3.3, 4 and 5).
+#include <kolsky/analysis/fits.h>
+#include <kolsky/analysis/fragments.h>
+#include <kolsky/analysis/three_wave_io.h>
+#include <kolsky/core/input_error.h>
+#include <kolsky/coupling/bar_coupling.h>
+#include <kolsky/dem/measurement.h>
+#include <kolsky/fem/bar_input.h>
+#include <kolsky/fem/striker.h>
+#include <kolsky/grains/specimen_file.h>
+#include <kolsky/io/vtu.h>
+#include <kolsky/scenes/shpb.h>
+#include <kolsky/scenes/specimen.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace kolsky::scenes
+{
+  namespace
+  {
+    using dealii::Patterns::Anything;
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    using dealii::Patterns::List;
+    using dealii::Patterns::Selection;
+    using clock_type = std::chrono::steady_clock;
+
+    double seconds_since(clock_type::time_point t0)
+    {
+      return std::chrono::duration<double>(clock_type::now() - t0).count();
+    }
+
+    /// Samples a set of signals at t_k = k * interval from a stepping
+    /// process, interpolating linearly between the states before and after
+    /// each step, so that the record is uniform whatever the time step.
+    class UniformSampler
+    {
+    public:
+      UniformSampler(io::TimeSeries &series, double interval) : series_(series), interval_(interval) {}
+      /// Call with the state after every step (t increasing).
+      void add(double t, const std::vector<double> &values)
+      {
+        if (!previous_.empty())
+          while (next_ <= t + 1e-12 * interval_)
+            {
+              const double w = t > previous_t_ ? (next_ - previous_t_) / (t - previous_t_) : 1.0;
+              std::vector<double> row{next_};
+              for (std::size_t i = 0; i < values.size(); ++i)
+                row.push_back((1 - w) * previous_[i] + w * values[i]);
+              series_.append(row);
+              for (std::size_t i = 0; i < values.size(); ++i)
+                columns_[i].push_back(row[i + 1]);
+              times_.push_back(next_);
+              next_ = double(times_.size()) * interval_;
+            }
+        else
+          columns_.resize(values.size());
+        previous_ = values;
+        previous_t_ = t;
+      }
+      const std::vector<double> &times() const { return times_; }
+      const std::vector<double> &column(std::size_t i) const { return columns_[i]; }
+
+    private:
+      io::TimeSeries &series_;
+      double interval_;
+      double next_ = 0, previous_t_ = 0;
+      std::vector<double> previous_, times_;
+      std::vector<std::vector<double>> columns_;
+    };
+
+    struct GaugeSettings
+    {
+      double incident_position = 0.75;    // m from the loaded end
+      double transmitted_position = 0.375; // m from the specimen face
+      double lateral = 0;                  // m (2D models)
+      std::vector<double> specimen_positions{0.0, 12.5e-3, -12.5e-3}; // x of SG1..SG3, m
+      double specimen_radius = 2e-3;       // m
+      double rupture_strain = 5e-4;
+    };
+
+    class ShpbScene : public Scene
+    {
+    public:
+      void declare_parameters(core::ParameterSet &prm) const override
+      {
+        fem::BarSettings incident;
+        incident.length = 1.5;
+        incident.degree = 1;
+        fem::BarSettings transmitted = incident;
+        transmitted.length = 0.75;
+        const fem::BarInput::Options options{false, false};
+        fem::BarInput::declare(prm, "Incident bar", incident, options);
+        fem::BarInput::declare(prm, "Transmitted bar", transmitted, options);
+        fem::PulseInput::declare(prm);
+        {
+          auto s = prm.subsection("Specimen source");
+          prm.declare("Source", "build", Selection("build|file|none"),
+                      "build: make the specimen from the subsections Specimen, Grains, Minerals and Intergranular "
+                      "(as the specimen scene does); file: load a specimen file the specimen scene wrote (the "
+                      "contact parameters still come from Minerals and Intergranular); none: the bars meet "
+                      "directly through a penalty contact (a calibration run).");
+          prm.declare("File", "", Anything(), "The specimen file for Source = file, relative to this file.");
+        }
+        SpecimenRecipe::declare(prm);
+        {
+          auto s = prm.subsection("Interface");
+          prm.declare("Wall modulus", "210e9", Double(0),
+                      "E of the particle-face contacts: k_n = 2 t E (PFC rule with L = R).");
+          prm.declare("Wall stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-face contacts.");
+          prm.declare("Wall friction", "0.0", Double(0), "Friction coefficient between particles and bar faces.");
+        }
+        {
+          auto s = prm.subsection("Integration");
+          prm.declare("Time step", "0", Double(0),
+                      "Common step of the coupled phase, s; 0 takes the stable step of DEM, bars and interfaces. A "
+                      "larger one than stable is refused.");
+          prm.declare("Wake margin", "10e-6", Double(0),
+                      "The DEM starts this long before the incident front can reach the specimen (the front of the "
+                      "explicit FE solution runs slightly ahead of c0), s.");
+          prm.declare("Specimen time", "160e-6", Double(0),
+                      "How long the specimen is simulated after the incident front reaches it, s (the analysis "
+                      "window; the paper's failure ends near 107 us).");
+          prm.declare("Energy growth limit", "0.05", Double(0),
+                      "Stop with an error when the DEM energy balance residual exceeds this fraction of the "
+                      "input work (a numerical blow-up).");
+        }
+        {
+          auto s = prm.subsection("Gauges");
+          prm.declare("Incident gauge position", "0.75", Double(0), "Gauge A: distance from the loaded end, m.");
+          prm.declare("Transmitted gauge position", "0.375", Double(0),
+                      "Gauge B: distance from the transmitted bar's specimen face, m.");
+          prm.declare("Lateral position", "0", Double(0),
+                      "y (fem2d) or r (axisymmetric) of the bar gauges, m; lab gauges sit on the surface (d/2).");
+          prm.declare("Sample interval", "0.1e-6", Double(0), "Uniform sampling of all gauges, s.");
+          prm.declare("Specimen gauge positions", "0, 0.0125, -0.0125", List(Double()),
+                      "x of the specimen gauges SG1, SG2, ... on the loading axis (disc centre at 0), m.");
+          prm.declare("Specimen gauge radius", "2e-3", Double(0), "Radius of each gauge's measurement circle, m.");
+          prm.declare("Rupture strain", "5e-4", Double(0),
+                      "A specimen gauge has ruptured when its transverse strain eps_yy first exceeds this; the crack "
+                      "velocity is SG1 -> SG2 distance over the time between their ruptures.");
+        }
+        {
+          auto s = prm.subsection("Fields");
+          prm.declare("Snapshot times", "", List(Double(0)),
+                      "Times after the incident front reaches the specimen at which particle and bar snapshots "
+                      "(VTU) are written, s; empty writes none.");
+          prm.declare("DEM sample interval", "1e-6", Double(0),
+                      "Interval of the DEM time series (energies, cracks, interface forces), s.");
+        }
+        analysis::ThreeWaveParameters::declare(prm);
+      }
+
+      void parse_parameters(const core::ParameterSet &prm) override
+      {
+        const fem::BarInput::Options options{false, false};
+        incident_ = fem::BarInput::parse(prm, "Incident bar", "incident", options);
+        transmitted_ = fem::BarInput::parse(prm, "Transmitted bar", "transmitted", options);
+        pulse_ = fem::PulseInput::parse(prm);
+        {
+          auto s = prm.subsection("Specimen source");
+          source_ = prm.get("Source");
+          if (source_ == "file")
+            file_ = prm.get_input_file("File");
+        }
+        recipe_.parse(prm);
+        {
+          auto s = prm.subsection("Interface");
+          wall_modulus_ = prm.get_positive("Wall modulus");
+          wall_ratio_ = prm.get_positive("Wall stiffness ratio");
+          wall_friction_ = prm.get_double("Wall friction");
+        }
+        {
+          auto s = prm.subsection("Integration");
+          dt_requested_ = prm.get_double("Time step");
+          wake_margin_ = prm.get_double("Wake margin");
+          specimen_time_ = prm.get_positive("Specimen time");
+          energy_limit_ = prm.get_positive("Energy growth limit");
+        }
+        {
+          auto s = prm.subsection("Gauges");
+          gauges_.incident_position = prm.get_double("Incident gauge position");
+          prm.require(gauges_.incident_position < incident_.length, "Incident gauge position",
+                      "expected a position inside the incident bar (shorter than its length)");
+          gauges_.transmitted_position = prm.get_double("Transmitted gauge position");
+          prm.require(gauges_.transmitted_position < transmitted_.length, "Transmitted gauge position",
+                      "expected a position inside the transmitted bar (shorter than its length)");
+          gauges_.lateral = prm.get_double("Lateral position");
+          prm.require(gauges_.lateral <= 0.5 * std::min(incident_.diameter, transmitted_.diameter), "Lateral position",
+                      "expected a position inside the bars' cross-section (at most d/2)");
+          sample_interval_ = prm.get_positive("Sample interval");
+          gauges_.specimen_positions = prm.get_double_list("Specimen gauge positions");
+          gauges_.specimen_radius = prm.get_positive("Specimen gauge radius");
+          gauges_.rupture_strain = prm.get_positive("Rupture strain");
+        }
+        {
+          auto s = prm.subsection("Fields");
+          snapshots_ = prm.get_double_list("Snapshot times");
+          std::sort(snapshots_.begin(), snapshots_.end());
+          dem_interval_ = prm.get_positive("DEM sample interval");
+        }
+        analysis::ThreeWaveParameters::parse(prm, setup_);
+        if (pulse_.striker())
+          {
+            auto s = prm.subsection("Pulse");
+            prm.fail("Shape", "a prescribed pulse: the SHPB scene loads the incident bar's free end with a stress "
+                              "history (half-sine, trapezoid, smooth ramp or table); strikers are the bar_wave scene's");
+          }
+      }
+
+      void run(RunContext &ctx) override;
+
+    private:
+      std::unique_ptr<dem::Model> make_specimen(RunContext &ctx);
+      void write_snapshot(RunContext &ctx, const dem::Model &model, double t, unsigned index) const;
+
+      fem::BarSettings incident_, transmitted_;
+      fem::PulseInput pulse_;
+      std::string source_, file_;
+      SpecimenRecipe recipe_;
+      double wall_modulus_ = 210e9, wall_ratio_ = 2.5, wall_friction_ = 0;
+      double dt_requested_ = 0, wake_margin_ = 10e-6, specimen_time_ = 160e-6, energy_limit_ = 0.05;
+      GaugeSettings gauges_;
+      double sample_interval_ = 0.1e-6, dem_interval_ = 1e-6;
+      std::vector<double> snapshots_;
+      analysis::ThreeWaveSetup setup_;
+    };
+
+    std::unique_ptr<dem::Model> ShpbScene::make_specimen(RunContext &ctx)
+    {
+      grains::SpecimenData data;
+      if (source_ == "file")
+        {
+          data = grains::load_specimen(file_);
+          ctx.summary.set("specimen.file", file_);
+        }
+      else
+        data = recipe_.build(ctx);
+      dem::ModelOptions options;
+      options.thickness = data.thickness;
+      options.threads = ctx.threads;
+      options.loading_axis = 0.0; // bars along x
+      auto model = std::make_unique<dem::Model>(options, recipe_.contact_parameters());
+      build_specimen_model(data, recipe_.contact_parameters(), *model);
+      ctx.summary.set("specimen.particles", model->particles().size());
+      ctx.summary.set("specimen.bonds", model->bond_count());
+      ctx.summary.set("specimen.grains", data.grains.grains());
+      ctx.summary.set("specimen.thickness_m", data.thickness);
+      return model;
+    }
+
+    void ShpbScene::write_snapshot(RunContext &ctx, const dem::Model &model, double t, unsigned index) const
+    {
+      const auto &p = model.particles();
+      io::PointCloud cloud;
+      cloud.x = p.x;
+      cloud.y = p.y;
+      std::vector<double> grain(p.size()), mineral(p.size()), velocity(2 * p.size());
+      for (std::size_t i = 0; i < p.size(); ++i)
+        {
+          grain[i] = p.grain[i];
+          mineral[i] = p.mineral[i];
+          velocity[2 * i] = p.vx[i];
+          velocity[2 * i + 1] = p.vy[i];
+        }
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
+      const auto &c = model.contacts();
+      for (std::size_t k = 0; k < c.size(); ++k)
+        if (c.state[k] & dem::contact_bonded)
+          bonds.emplace_back(c.i[k], c.j[k]);
+      std::vector<double> volume(p.size());
+      for (std::size_t i = 0; i < p.size(); ++i)
+        volume[i] = M_PI * p.radius[i] * p.radius[i] * model.thickness();
+      const auto fragments = analysis::find_fragments(volume, bonds);
+      std::vector<double> fragment(fragments.fragment_of.begin(), fragments.fragment_of.end());
+      std::vector<double> stress;
+      for (const auto &s : dem::particle_stress(model))
+        stress.insert(stress.end(), s.begin(), s.end());
+      cloud.scalars = {{"radius", p.radius}, {"grain", grain}, {"mineral", mineral}, {"fragment", fragment}};
+      cloud.vectors = {{"velocity", velocity}};
+      cloud.tensors = {{"stress", stress}};
+      const std::string name = "particles_" + std::to_string(index) + ".vtu";
+      io::write_vtu((ctx.output_folder / name).string(), cloud, t);
+    }
+
+    void ShpbScene::run(RunContext &ctx)
+    {
+      io::Summary &S = ctx.summary;
+      double dem_seconds = 0, bar_seconds = 0, coupling_seconds = 0, output_seconds = 0, build_seconds = 0;
+
+      // ---- the bars ---------------------------------------------------
+      auto build_start = clock_type::now();
+      const bool with_specimen = source_ != "none";
+      std::unique_ptr<dem::Model> model;
+      if (with_specimen)
+        model = make_specimen(ctx);
+      const double thickness = with_specimen ? model->thickness() : recipe_.thickness();
+      incident_.thickness = transmitted_.thickness = thickness;
+      incident_.end_condition[0] = fem::EndCondition::free; // the pulse, then a dashpot
+      incident_.end_condition[1] = fem::EndCondition::free; // the specimen face
+      incident_.loaded_end_absorbs_after_pulse = true;
+      transmitted_.end_condition[0] = fem::EndCondition::free;
+      transmitted_.end_condition[1] = fem::EndCondition::dashpot;
+      fem::Bar incident(incident_), transmitted(transmitted_);
+      incident.set_pulse(0, pulse_.pulse);
+      const unsigned gauge_a = incident.add_gauge("A", gauges_.incident_position, gauges_.lateral);
+      const unsigned gauge_b = transmitted.add_gauge("B", gauges_.transmitted_position, gauges_.lateral);
+      S.set("bars.cross_section", incident.cross_section_description());
+      S.set("bars.incident.model", fem::to_string(incident_.model));
+      S.set("bars.incident.dofs", std::size_t(incident.n_dofs()));
+      S.set("bars.transmitted.model", fem::to_string(transmitted_.model));
+      S.set("bars.transmitted.dofs", std::size_t(transmitted.n_dofs()));
+      S.set("pulse", pulse_.pulse->describe());
+
+      // ---- the specimen between the faces ------------------------------
+      std::size_t wall_in = 0, wall_out = 0;
+      std::vector<dem::StrainGauge> specimen_gauges;
+      double diameter = 0;
+      if (with_specimen)
+        {
+          const auto &p = model->particles();
+          double x_min = INFINITY, x_max = -INFINITY, y_min = INFINITY, y_max = -INFINITY;
+          for (std::size_t i = 0; i < p.size(); ++i)
+            {
+              x_min = std::min(x_min, p.x[i] - p.radius[i]);
+              x_max = std::max(x_max, p.x[i] + p.radius[i]);
+              y_min = std::min(y_min, p.y[i] - p.radius[i]);
+              y_max = std::max(y_max, p.y[i] + p.radius[i]);
+            }
+          diameter = x_max - x_min;
+          auto face = [&](double x, double d, const std::string &name) {
+            dem::WallSpec w;
+            w.a = {x, -0.5 * d};
+            w.b = {x, 0.5 * d};
+            w.drive = dem::WallDrive::external;
+            w.modulus = wall_modulus_;
+            w.stiffness_ratio = wall_ratio_;
+            w.friction = wall_friction_;
+            w.name = name;
+            return model->add_wall(w);
+          };
+          // The faces touch the outermost particles with no overlap.
+          wall_in = face(x_min, incident_.diameter, "incident face");
+          wall_out = face(x_max, transmitted_.diameter, "transmitted face");
+          for (const double x : gauges_.specimen_positions)
+            specimen_gauges.emplace_back(*model, dem::Vec2{x, 0.0}, gauges_.specimen_radius);
+          model->compute_forces();
+          model->reset_energy_account();
+          S.set("specimen.diameter_m", diameter);
+          S.set("specimen.height_m", y_max - y_min);
+        }
+      else
+        diameter = 0.05;
+      build_seconds = seconds_since(build_start);
+
+      // ---- time steps -----------------------------------------------------
+      const double c_in = incident.c0();
+      const double t_arrival = incident_.length / c_in;
+      const double t_wake = std::max(0.0, t_arrival - wake_margin_);
+      const double t_specimen_end = t_arrival + specimen_time_;
+      // Gauges record the faces' history L/c later.
+      const double t_end = t_specimen_end + std::max((incident_.length - gauges_.incident_position) / c_in,
+                                                     gauges_.transmitted_position / transmitted.c0()) +
+                           2 * sample_interval_;
+      const double dt_bars = std::min(incident.stable_time_step(), transmitted.stable_time_step());
+
+      std::unique_ptr<coupling::BarSpecimenCoupling> coupled;
+      std::unique_ptr<fem::StrikerImpact> direct;
+      double dt_coupled = dt_bars;
+      if (with_specimen)
+        {
+          coupled = std::make_unique<coupling::BarSpecimenCoupling>(
+            *model, std::vector<coupling::FaceLink>{{&incident, 1, wall_in, "incident"},
+                                                    {&transmitted, 0, wall_out, "transmitted"}});
+          const double stable = coupled->stable_time_step();
+          if (dt_requested_ > 0)
+            {
+              try
+                {
+                  coupled->check_time_step(dt_requested_);
+                }
+              catch (const core::InputError &e)
+                {
+                  throw core::InputError(std::string("Integration/Time step: ") + e.what());
+                }
+              dt_coupled = dt_requested_;
+            }
+          else
+            dt_coupled = stable;
+          S.set("time_step.coupled_s", dt_coupled);
+          S.set("time_step.stable_s", stable);
+          S.set("time_step.limited_by", coupled->stable_time_step_limiter());
+        }
+      S.set("time_step.bars_s", dt_bars);
+      S.set("time.incident_front_at_specimen_s", t_arrival);
+      S.set("time.end_s", t_end);
+      std::cout << "shpb: " << (with_specimen ? std::to_string(model->particles().size()) + " particles" : "no specimen")
+                << "; bar step " << dt_bars << " s, coupled step " << dt_coupled << " s; front reaches the specimen at "
+                << t_arrival * 1e6 << " us; end " << t_end * 1e6 << " us" << std::endl;
+
+      // ---- output series ----------------------------------------------------
+      auto &gauge_series = ctx.results.create_series("gauges", {{"time", "s"}, {"A", "1"}, {"B", "1"}});
+      UniformSampler gauges(gauge_series, sample_interval_);
+      io::TimeSeries *dem_series = nullptr, *sg_series = nullptr;
+      if (with_specimen)
+        {
+          dem_series = &ctx.results.create_series(
+            "dem", {{"time", "s"},
+                    {"time_from_arrival", "s"},
+                    {"force_incident_face", "N"},
+                    {"force_transmitted_face", "N"},
+                    {"kinetic_translational", "J"},
+                    {"kinetic_rotational", "J"},
+                    {"strain_linear", "J"},
+                    {"strain_bond", "J"},
+                    {"slip_work", "J"},
+                    {"damping_work", "J"},
+                    {"broken_bond_energy", "J"},
+                    {"work_incident_face", "J"},
+                    {"work_transmitted_face", "J"},
+                    {"energy_residual", "J"},
+                    {"cracks_ig_tension", "1"},
+                    {"cracks_ig_shear", "1"},
+                    {"cracks_tg_tension", "1"},
+                    {"cracks_tg_shear", "1"}});
+          std::vector<io::TimeSeries::Column> sg{{"time_from_arrival", "s"}};
+          for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+            sg.push_back({"SG" + std::to_string(g + 1) + "_eps_yy", "1"});
+          sg_series = &ctx.results.create_series("specimen_gauges", sg);
+        }
+
+      std::vector<std::vector<double>> sg_strain(specimen_gauges.size());
+      std::vector<double> sg_time, direct_time, direct_force_in, direct_force_out;
+      std::size_t crack_counts[4] = {0, 0, 0, 0};
+      std::size_t cracks_seen = 0;
+      auto record_dem = [&](double t) {
+        const auto e = model->energies();
+        const auto &cracks = model->cracks();
+        for (; cracks_seen < cracks.size(); ++cracks_seen)
+          ++crack_counts[(cracks[cracks_seen].transgranular ? 2 : 0) + (cracks[cracks_seen].shear ? 1 : 0)];
+        const double f_in = -coupled->interfaces()[0].force, f_out = coupled->interfaces()[1].force;
+        const double residual = e.residual();
+        if (!std::isfinite(residual) || !std::isfinite(f_in) || !std::isfinite(f_out))
+          throw core::RunAborted("the DEM state is not finite (NaN or infinity) at t = " + std::to_string(t) +
+                                 " s: the time step is too large for the contact stiffness; lower Integration/Time step");
+        if (std::abs(residual) > energy_limit_ * std::max(1e-12, std::abs(e.input_work())) && e.input_work() > 1e-9)
+          throw core::RunAborted("the DEM energy balance residual " + std::to_string(residual) + " J exceeds " +
+                                 std::to_string(energy_limit_) + " of the input work " + std::to_string(e.input_work()) +
+                                 " J at t = " + std::to_string(t) + " s (energy growth: a numerical instability)");
+        dem_series->append({t, t - t_arrival, f_in, f_out, e.kinetic_translational, e.kinetic_rotational,
+                            e.strain_linear, e.strain_bond, e.slip_work,
+                            e.local_damping_work + e.viscous_damping_work, e.broken_bond_energy,
+                            e.wall_work.at(wall_in), e.wall_work.at(wall_out), residual, double(crack_counts[0]),
+                            double(crack_counts[1]), double(crack_counts[2]), double(crack_counts[3])});
+        std::vector<double> row{t - t_arrival};
+        for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+          {
+            sg_strain[g].push_back(specimen_gauges[g].strain(*model)[1]);
+            row.push_back(sg_strain[g].back());
+          }
+        sg_series->append(row);
+        sg_time.push_back(t - t_arrival);
+        direct_time.push_back(t - t_arrival);
+        direct_force_in.push_back(f_in);
+        direct_force_out.push_back(f_out);
+      };
+
+      // ---- phase 1: bars alone until the front nears the specimen ----------
+      auto t0 = clock_type::now();
+      double t = 0;
+      incident.set_time_step(dt_bars);
+      transmitted.set_time_step(dt_bars);
+      incident.initialize(0.0);
+      transmitted.initialize(0.0);
+      gauges.add(0.0, {incident.gauge_strain(gauge_a), transmitted.gauge_strain(gauge_b)});
+      std::unique_ptr<coupling::BarSpecimenCoupling> bars_only_stepper;
+      auto step_bars = [&](double dt) {
+        incident.set_time_step(dt);
+        transmitted.set_time_step(dt);
+        incident.step();
+        transmitted.step();
+        t += dt;
+        gauges.add(t, {incident.gauge_strain(gauge_a), transmitted.gauge_strain(gauge_b)});
+      };
+      const double t_phase1_end = with_specimen ? t_wake : 0.0;
+      while (t < t_phase1_end - 1e-15)
+        {
+          step_bars(std::min(dt_bars, t_phase1_end - t));
+          RunContext::throw_if_stop_requested();
+          ctx.results.flush_if_due();
+        }
+      bar_seconds += seconds_since(t0);
+
+      // ---- phase 2: the coupled system -------------------------------------
+      unsigned snapshot = 0;
+      if (with_specimen)
+        {
+          incident.set_time_step(dt_coupled);
+          transmitted.set_time_step(dt_coupled);
+          double next_dem_sample = t;
+          const auto phase2 = clock_type::now();
+          while (t < t_specimen_end - 1e-15)
+            {
+              coupled->step(dt_coupled);
+              t += dt_coupled;
+              const auto out0 = clock_type::now();
+              gauges.add(t, {incident.gauge_strain(gauge_a), transmitted.gauge_strain(gauge_b)});
+              if (t >= next_dem_sample)
+                {
+                  record_dem(t);
+                  next_dem_sample += dem_interval_;
+                }
+              while (snapshot < snapshots_.size() && t - t_arrival >= snapshots_[snapshot])
+                write_snapshot(ctx, *model, t, snapshot++);
+              RunContext::throw_if_stop_requested();
+              ctx.results.flush_if_due();
+              output_seconds += seconds_since(out0);
+            }
+          const double coupled_seconds = seconds_since(phase2) - output_seconds;
+          const auto &timing = coupled->timing();
+          dem_seconds = timing.dem;
+          bar_seconds += timing.bars;
+          coupling_seconds = std::max(0.0, coupled_seconds - timing.dem - timing.bars);
+        }
+      else
+        {
+          // Bars in direct contact: the incident bar's specimen end meets the
+          // transmitted bar's through a penalty contact.
+          direct = std::make_unique<fem::StrikerImpact>(incident, transmitted, 0.0);
+          direct->set_time_step(std::min(dt_bars, 0.9 * direct->critical_time_step()));
+          direct->initialize(0.0);
+          const auto phase = clock_type::now();
+          double next_sample = 0;
+          while (t < t_specimen_end - 1e-15)
+            {
+              direct->step();
+              t += incident.time_step();
+              gauges.add(t, {incident.gauge_strain(gauge_a), transmitted.gauge_strain(gauge_b)});
+              if (t >= next_sample)
+                {
+                  direct_time.push_back(t - t_arrival);
+                  direct_force_in.push_back(direct->contact_force());
+                  direct_force_out.push_back(direct->contact_force());
+                  next_sample += dem_interval_;
+                }
+              RunContext::throw_if_stop_requested();
+              ctx.results.flush_if_due();
+            }
+          bar_seconds += seconds_since(phase);
+        }
+
+      // ---- phase 3: bars alone until the gauges have seen the faces' history
+      t0 = clock_type::now();
+      if (with_specimen)
+        {
+          // The faces are released: what they do from now on reaches the
+          // gauges only after the analysed record.
+          while (t < t_end - 1e-15)
+            {
+              step_bars(std::min(dt_bars, t_end - t));
+              RunContext::throw_if_stop_requested();
+              ctx.results.flush_if_due();
+            }
+        }
+      else
+        while (t < t_end - 1e-15)
+          {
+            direct->step();
+            t += incident.time_step();
+            gauges.add(t, {incident.gauge_strain(gauge_a), transmitted.gauge_strain(gauge_b)});
+          }
+      bar_seconds += seconds_since(t0);
+
+      // ---- analysis ----------------------------------------------------------
+      t0 = clock_type::now();
+      analysis::GaugeRecord record{gauges.times(), gauges.column(0), gauges.column(1)};
+      setup_.incident_bar = {incident_.youngs_modulus, incident_.density, incident.area()};
+      setup_.transmitted_bar = {transmitted_.youngs_modulus, transmitted_.density, transmitted.area()};
+      setup_.gauge_a_to_specimen = incident_.length - gauges_.incident_position;
+      setup_.gauge_b_to_specimen = gauges_.transmitted_position;
+      setup_.specimen_diameter = diameter;
+      setup_.specimen_thickness = thickness;
+      const auto waves = analysis::analyse_three_waves(record, setup_);
+      analysis::write_three_wave(waves, ctx.results, S);
+
+      // The faces' own forces: the same stress formula on the directly measured P.
+      if (!direct_time.empty())
+        {
+          double peak = 0, at = 0;
+          for (std::size_t i = 0; i < direct_time.size(); ++i)
+            {
+              const double sigma = (direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness);
+              if (sigma > peak)
+                peak = sigma, at = direct_time[i];
+            }
+          S.set("interface.peak_tensile_stress_Pa", peak);
+          S.set("interface.time_of_peak_s", at);
+        }
+      if (with_specimen)
+        {
+          const auto &r = coupled->interfaces();
+          for (std::size_t k = 0; k < r.size(); ++k)
+            {
+              const std::string key = "interface." + coupled->links()[k].name;
+              // Work and impulse the bar face passed into the specimen, as the
+              // bar's face motion and as the DEM wall's account measure them.
+              S.set(key + ".work_into_specimen_bar_side_J", -r[k].work_bar_side);
+              S.set(key + ".work_into_specimen_dem_side_J", r[k].work_dem_side);
+              S.set(key + ".impulse_into_specimen_bar_side_N_s", -r[k].impulse_on_bar);
+              S.set(key + ".impulse_into_specimen_dem_side_N_s", r[k].impulse_on_dem);
+            }
+          const auto e = model->energies();
+          S.set("energy.kinetic_J", e.kinetic_translational + e.kinetic_rotational);
+          S.set("energy.strain_J", e.strain_linear + e.strain_bond);
+          S.set("energy.slip_work_J", e.slip_work);
+          S.set("energy.broken_bond_energy_J", e.broken_bond_energy);
+          S.set("energy.input_work_J", e.input_work());
+          S.set("energy.residual_J", e.residual());
+          S.set("energy.per_unit_thickness_note", "energies are of the 2D model of thickness t; divide by t for J/m");
+
+          const auto &cracks = model->cracks();
+          const double total = double(std::max<std::size_t>(1, cracks.size()));
+          S.set("cracks.total", cracks.size());
+          S.set("cracks.ig_tension_share", double(crack_counts[0]) / total);
+          S.set("cracks.ig_shear_share", double(crack_counts[1]) / total);
+          S.set("cracks.tg_tension_share", double(crack_counts[2]) / total);
+          S.set("cracks.tg_shear_share", double(crack_counts[3]) / total);
+          model->write_cracks(ctx.results);
+          ctx.results.write_scalar("/dem/clock_start_s", t_wake, "s"); // DEM time 0 in the scene's time
+          std::vector<double> ct, cr, cl, hist(18, 0.0);
+          double first = INFINITY, first_distance = 0;
+          for (const auto &c : cracks)
+            {
+              ct.push_back(c.time + t_wake - t_arrival); // the DEM's clock starts at t_wake
+              cr.push_back(c.radius);
+              cl.push_back(c.width);
+              if (!c.shear)
+                hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
+              if (c.time < first)
+                first = c.time, first_distance = std::hypot(c.x, c.y);
+            }
+          ctx.results.write_vector("/dem/tension_crack_orientation_histogram", hist, "count per 10 degrees from the loading axis");
+          if (!cracks.empty())
+            {
+              S.set("cracks.first_time_s", first + t_wake - t_arrival);
+              S.set("cracks.first_distance_from_centre_m", first_distance);
+              std::vector<double> times;
+              for (double s = 0; s <= specimen_time_; s += dem_interval_)
+                times.push_back(s);
+              const auto omega = analysis::damage_curve(ct, cr, cl, times);
+              ctx.results.write_vector("/dem/damage/time", times, "s");
+              ctx.results.write_vector("/dem/damage/omega", omega, "1");
+              try
+                {
+                  const auto fit = analysis::fit_weibull_damage(times, omega);
+                  S.set("damage.weibull_a_s", fit.a);
+                  S.set("damage.weibull_b", fit.b);
+                  S.set("damage.weibull_rms", fit.rms_residual);
+                }
+              catch (const std::invalid_argument &failure)
+                {
+                  S.set("damage.weibull_fit", std::string("not possible: ") + failure.what());
+                }
+              // Macro crack: the tensile cracks' spread across the loading axis.
+              double sum_y2 = 0, n_t = 0;
+              for (const auto &c : cracks)
+                if (!c.shear)
+                  sum_y2 += c.y * c.y, n_t += 1;
+              S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);
+            }
+          // Fragments at the end.
+          const auto &p = model->particles();
+          std::vector<double> volume(p.size());
+          for (std::size_t i = 0; i < p.size(); ++i)
+            volume[i] = M_PI * p.radius[i] * p.radius[i] * thickness;
+          std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
+          const auto &c = model->contacts();
+          for (std::size_t k = 0; k < c.size(); ++k)
+            if (c.state[k] & dem::contact_bonded)
+              bonds.emplace_back(c.i[k], c.j[k]);
+          const auto frag = analysis::find_fragments(volume, bonds);
+          S.set("fragments.count", frag.size.size());
+          S.set("fragments.largest_m3", frag.size.empty() ? 0.0 : frag.size.front());
+          S.set("fragments.d50_m3", frag.d50);
+          ctx.results.write_vector("/dem/fragments/sorted_size", frag.sorted_size, "m^3");
+          ctx.results.write_vector("/dem/fragments/passing_fraction", frag.passing_fraction, "1");
+
+          // Specimen gauges: rupture times and the crack velocity SG1 -> SG2.
+          std::vector<double> rupture(specimen_gauges.size(), std::nan(""));
+          for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+            for (std::size_t i = 0; i < sg_time.size(); ++i)
+              if (sg_strain[g][i] > gauges_.rupture_strain)
+                {
+                  rupture[g] = sg_time[i];
+                  break;
+                }
+          for (std::size_t g = 0; g < rupture.size(); ++g)
+            S.set("specimen_gauges.SG" + std::to_string(g + 1) + ".rupture_time_s", rupture[g]);
+          if (rupture.size() >= 2)
+            {
+              const double distance = std::abs(gauges_.specimen_positions[1] - gauges_.specimen_positions[0]);
+              const double dt_r = rupture[1] - rupture[0];
+              S.set("crack_velocity_m_per_s", std::isfinite(dt_r) && dt_r > 0 ? distance / dt_r : std::nan(""));
+            }
+        }
+      output_seconds += seconds_since(t0);
+
+      // ---- beside the paper's Test 1 (SPEC 5) -------------------------------
+      S.set("paper_test1.dynamic_tensile_strength_Pa", 29.5e6);
+      S.set("paper_test1.time_of_peak_s", 78e-6);
+      S.set("paper_test1.stress_rate_Pa_per_s", 378e9);
+      S.set("paper_test1.strain_rate_per_s", 9.0);
+      S.set("paper_test1.equilibrium_window_xi_s", std::vector<double>{50e-6, 106e-6});
+      S.set("paper_test1.crack_velocity_m_per_s", 1136.0);
+      S.set("wall_time_s.specimen_build", build_seconds);
+      S.set("wall_time_s.dem", dem_seconds);
+      S.set("wall_time_s.bars", bar_seconds);
+      S.set("wall_time_s.coupling", coupling_seconds);
+      S.set("wall_time_s.output_and_analysis", output_seconds);
+      std::cout << "shpb: peak tensile stress " << waves.dynamic_tensile_strength / 1e6 << " MPa at "
+                << waves.time_of_peak * 1e6 << " us (paper 29.5 MPa at 78 us); stress rate "
+                << waves.stress_rate_fit / 1e9 << " GPa/s (378); strain rate " << waves.strain_rate << " /s (9.0)"
+                << std::endl;
+    }
+  } // namespace
+
+  std::unique_ptr<Scene> make_shpb_scene()
+  {
+    return std::make_unique<ShpbScene>();
+  }
+} // namespace kolsky::scenes

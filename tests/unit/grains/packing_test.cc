@@ -1,0 +1,139 @@
+#include <kolsky/grains/packing.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+using namespace kolsky::grains;
+
+namespace
+{
+  struct Built
+  {
+    Packing packing;
+    double seconds;
+  };
+  Built build(const PackingParameters &P)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    Built b{build_packing(P), 0};
+    b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return b;
+  }
+
+  /// Area fraction of the particles whose centres lie in the inner disc of
+  /// radius rho (centre counting: unbiased away from the edge).
+  double inner_fraction(const Packing &p, double rho)
+  {
+    double a = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.centres[i].norm() < rho)
+        a += M_PI * p.radii[i] * p.radii[i];
+    return a / (M_PI * rho * rho);
+  }
+
+  void check_geometry(const Packing &p, const RadiusDistribution &D)
+  {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        ASSERT_GE(p.radii[i], D.r_min);
+        ASSERT_LE(p.radii[i], D.r_max);
+        ASSERT_TRUE(p.shape.holds(p.centres[i], p.radii[i] * (1 - 1e-9))) << "particle " << i << " leaves the shape";
+      }
+  }
+} // namespace
+
+// The paper's specimen: a 50 mm disc of 0.08..0.1328 mm discs (SPEC 2.1).
+TEST(Packing, PaperDisc)
+{
+  PackingParameters P;
+  const Built b = build(P);
+  const double gap = 1e-3 * P.radii.r_min; // the bonding gap tolerance
+  const double E = 95e9, t = 0.025;       // stiffest mineral (quartz), 25 mm thick
+  const auto s = packing_statistics(b.packing, gap, E, t);
+  std::cout << "packing.particles = " << s.particles << "\n"
+            << "packing.area_fraction = " << s.area_fraction << "\n"
+            << "packing.inner_area_fraction_r20mm = " << inner_fraction(b.packing, 0.020) << "\n"
+            << "packing.coordination_number = " << s.coordination_number << "\n"
+            << "packing.fabric_anisotropy = " << s.fabric_anisotropy << "\n"
+            << "packing.max_overlap = " << s.max_overlap << " m\n"
+            << "packing.max_overlap_force = " << s.max_overlap_force << " N\n"
+            << "packing.relaxation_sweeps = " << b.packing.relaxation_sweeps << "\n"
+            << "packing.build_time = " << b.seconds << " s\n";
+  check_geometry(b.packing, P.radii);
+  // The radii follow the law: pocket filling adds some smaller discs, which
+  // may shift the mean radius by a few per cent at most.
+  double mean_r = 0;
+  for (const double r : b.packing.radii)
+    mean_r += r / double(b.packing.size());
+  std::cout << "packing.radius_mean = " << mean_r << " m (law " << P.radii.truncated_mean() << " m)\n";
+  EXPECT_NEAR(mean_r, P.radii.truncated_mean(), 0.03 * P.radii.truncated_mean());
+  EXPECT_GT(s.particles, 40000u);
+  // SPEC 2.1: dense, area fraction at least 0.82.
+  EXPECT_GE(s.area_fraction, 0.82);
+  EXPECT_GE(inner_fraction(b.packing, 0.020), 0.82);
+  EXPECT_LT(s.fabric_anisotropy, 0.05);
+  // Every disc rests on at least two others: Z >= 4 minus the boundary layer.
+  EXPECT_GT(s.coordination_number, 3.8);
+  // Residual force bound: the overlap left is below the relaxation tolerance
+  // (1e-6 r_min), so the force is below k_n * 1e-6 r_min with k_n <= E t.
+  EXPECT_LE(s.max_overlap, P.overlap_tolerance * P.radii.r_min);
+  EXPECT_LE(s.max_overlap_force, E * t * P.overlap_tolerance * P.radii.r_min);
+}
+
+TEST(Packing, RectangleIsotropicAndReproducible)
+{
+  PackingParameters P;
+  P.shape.kind   = SpecimenShape::Kind::rectangle;
+  P.shape.width  = 0.02;
+  P.shape.height = 0.01;
+  P.seed         = 7;
+  const Built a = build(P), b = build(P);
+  ASSERT_EQ(a.packing.size(), b.packing.size());
+  for (std::size_t i = 0; i < a.packing.size(); ++i)
+    {
+      ASSERT_EQ(a.packing.radii[i], b.packing.radii[i]);
+      ASSERT_EQ(a.packing.centres[i], b.packing.centres[i]);
+    }
+  P.seed = 8;
+  const Built c = build(P);
+  EXPECT_NE(a.packing.size() == c.packing.size() && a.packing.radii == c.packing.radii, true);
+  check_geometry(a.packing, P.radii);
+  const auto s = packing_statistics(a.packing, 1e-3 * P.radii.r_min, 95e9, 0.025);
+  std::cout << "rectangle.particles = " << s.particles << "\nrectangle.area_fraction = " << s.area_fraction
+            << "\nrectangle.fabric_anisotropy = " << s.fabric_anisotropy << "\n";
+  EXPECT_GE(s.area_fraction, 0.80);
+  EXPECT_LT(s.fabric_anisotropy, 0.05);
+}
+
+TEST(Packing, FabricOfKnownArrangements)
+{
+  // A square lattice: normals along x and y only, isotropic second-order fabric.
+  Packing p;
+  p.shape.kind = SpecimenShape::Kind::rectangle;
+  p.shape.width = p.shape.height = 1;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      p.centres.emplace_back(-0.45 + 0.1 * i, -0.45 + 0.1 * j), p.radii.push_back(0.05);
+  auto s = packing_statistics(p, 1e-9, 1e9, 1);
+  EXPECT_EQ(s.contacts, 180u);
+  EXPECT_NEAR(s.fabric_anisotropy, 0.0, 1e-12);
+  // A chain along x: fully anisotropic, a = 2.
+  Packing q;
+  q.shape = p.shape;
+  for (int i = 0; i < 5; ++i)
+    q.centres.emplace_back(-0.2 + 0.1 * i, 0), q.radii.push_back(0.05);
+  s = packing_statistics(q, 1e-9, 1e9, 1);
+  EXPECT_NEAR(s.fabric_anisotropy, 2.0, 1e-12);
+  EXPECT_NEAR(s.fabric_major_angle_deg, 0.0, 1e-9);
+  // A pair overlapping by 1 um: F = k_n u with k_n = 2 rbar t E / (R1 + R2).
+  Packing o;
+  o.shape = p.shape;
+  o.centres = {{0, 0}, {0.003 - 1e-6, 0}};
+  o.radii   = {0.001, 0.002};
+  s         = packing_statistics(o, 0, 10e9, 0.01);
+  EXPECT_NEAR(s.max_overlap, 1e-6, 1e-15);
+  EXPECT_NEAR(s.max_overlap_force, 2 * 0.001 * 0.01 * 10e9 / 0.003 * 1e-6, 1e-6);
+}
