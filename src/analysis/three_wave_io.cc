@@ -47,6 +47,9 @@ namespace kolsky::analysis
     summary.set("strain_rate_per_s", r.strain_rate);
     summary.set("equilibrium_window_s", std::vector<double>{r.eta_window_start, r.eta_window_end});
     summary.set("equilibrium_window_xi_s", std::vector<double>{r.xi_window_start, r.xi_window_end});
+    summary.set("three_wave.equilibrium_window_length_s", r.eta_window_end - r.eta_window_start);
+    summary.set("three_wave.equilibrium_window_contains_peak",
+                r.time_of_peak >= r.eta_window_start && r.time_of_peak <= r.eta_window_end);
     summary.set("three_wave.incident_front_at_gauge_A_s", r.gauge_a_front_time);
     // How much of the incident pulse comes back and goes on: energy ratios
     // of the waves (sum of squared strain times impedance).
@@ -68,6 +71,16 @@ namespace kolsky::analysis
         summary.set("three_wave.transmitted_energy_ratio",
                     e_tr * r.transmitted_impedance / (e_in * r.incident_impedance));
       }
+    // Equilibrium seen as forces: the largest |P1 - P2| over the loaded part
+    // of the record (P at least half its peak), relative to the peak P.
+    double peak_p = 0, mismatch = 0;
+    for (std::size_t i = 0; i < r.time.size(); ++i)
+      peak_p = std::max(peak_p, 0.5 * (r.force_incident_face[i] + r.force_transmitted_face[i]));
+    for (std::size_t i = 0; i < r.time.size(); ++i)
+      if (0.5 * (r.force_incident_face[i] + r.force_transmitted_face[i]) >= 0.5 * peak_p)
+        mismatch = std::max(mismatch, std::abs(r.force_incident_face[i] - r.force_transmitted_face[i]));
+    if (peak_p > 0)
+      summary.set("three_wave.loaded_force_mismatch_to_peak", mismatch / peak_p);
     summary.set("three_wave.time_origin", "incident front at the specimen face");
     summary.set("three_wave.force_convention", "compression positive");
     if (!r.warning.empty())

@@ -107,6 +107,11 @@ namespace kolsky::scenes
                       "contact parameters still come from Minerals and Intergranular); none: the bars meet "
                       "directly through a penalty contact (a calibration run).");
           prm.declare("File", "", Anything(), "The specimen file for Source = file, relative to this file.");
+          prm.declare("Flattening angle", "0", Double(0, 30),
+                      "Loading angle 2 alpha of a flattened Brazilian disc (Wang et al.): the disc is cut by two flats "
+                      "normal to the loading axis, each subtending 2 alpha, so the bars load it over a flat of width "
+                      "D sin(alpha) instead of a line; degrees, 0 keeps the full disc. The reported stress stays "
+                      "2 P / (pi D t).");
         }
         SpecimenRecipe::declare(prm);
         {
@@ -115,6 +120,10 @@ namespace kolsky::scenes
                       "E of the particle-face contacts: k_n = 2 t E (PFC rule with L = R).");
           prm.declare("Wall stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-face contacts.");
           prm.declare("Wall friction", "0.0", Double(0), "Friction coefficient between particles and bar faces.");
+          prm.declare("Bar contact stiffness factor", "10", Double(1),
+                      "Source = none: the penalty stiffness of the bar-to-bar contact as a multiple of E A / h (one "
+                      "element of the incident bar). A spring k between bars of impedance Z reflects about "
+                      "omega Z / (2 k) of a wave of angular frequency omega; the stable step shrinks as sqrt(k).");
         }
         {
           auto s = prm.subsection("Integration");
@@ -168,6 +177,7 @@ namespace kolsky::scenes
           source_ = prm.get("Source");
           if (source_ == "file")
             file_ = prm.get_input_file("File");
+          flattening_ = prm.get_double("Flattening angle");
         }
         recipe_.parse(prm);
         {
@@ -175,6 +185,7 @@ namespace kolsky::scenes
           wall_modulus_ = prm.get_positive("Wall modulus");
           wall_ratio_ = prm.get_positive("Wall stiffness ratio");
           wall_friction_ = prm.get_double("Wall friction");
+          bar_contact_factor_ = prm.get_double("Bar contact stiffness factor");
         }
         {
           auto s = prm.subsection("Integration");
@@ -223,8 +234,9 @@ namespace kolsky::scenes
       fem::BarSettings incident_, transmitted_;
       fem::PulseInput pulse_;
       std::string source_, file_;
+      double flattening_ = 0; // degrees, 2 alpha
       SpecimenRecipe recipe_;
-      double wall_modulus_ = 210e9, wall_ratio_ = 2.5, wall_friction_ = 0;
+      double wall_modulus_ = 210e9, wall_ratio_ = 2.5, wall_friction_ = 0, bar_contact_factor_ = 10;
       double dt_requested_ = 0, wake_margin_ = 10e-6, specimen_time_ = 160e-6, energy_limit_ = 0.05;
       GaugeSettings gauges_;
       double sample_interval_ = 0.1e-6, dem_interval_ = 1e-6;
@@ -242,6 +254,30 @@ namespace kolsky::scenes
         }
       else
         data = recipe_.build(ctx);
+      if (flattening_ > 0)
+        {
+          // Cut the flats: keep the particles wholly inside |x| <= R cos(alpha).
+          double radius = 0;
+          for (std::size_t i = 0; i < data.packing.size(); ++i)
+            radius = std::max(radius, data.packing.centres[i].norm() + data.packing.radii[i]);
+          const double cut = radius * std::cos(0.5 * flattening_ * M_PI / 180);
+          grains::Packing kept = data.packing;
+          kept.centres.clear();
+          kept.radii.clear();
+          std::vector<std::uint32_t> grain_of;
+          for (std::size_t i = 0; i < data.packing.size(); ++i)
+            if (std::abs(data.packing.centres[i].x()) + data.packing.radii[i] <= cut)
+              {
+                kept.centres.push_back(data.packing.centres[i]);
+                kept.radii.push_back(data.packing.radii[i]);
+                grain_of.push_back(data.grains.particle_grain[i]);
+              }
+          ctx.summary.set("specimen.flattening_angle_deg", flattening_);
+          ctx.summary.set("specimen.particles_cut_by_flats", data.packing.size() - kept.size());
+          data.packing = std::move(kept);
+          data.grains.particle_grain = std::move(grain_of);
+          data.bonds = {}; // made anew on the cut disc
+        }
       dem::ModelOptions options;
       options.thickness = data.thickness;
       options.threads = ctx.threads;
@@ -532,7 +568,9 @@ namespace kolsky::scenes
         {
           // Bars in direct contact: the incident bar's specimen end meets the
           // transmitted bar's through a penalty contact.
-          direct = std::make_unique<fem::StrikerImpact>(incident, transmitted, 0.0);
+          const double k = bar_contact_factor_ * incident_.youngs_modulus * incident.area() / incident.cell_size()[0];
+          direct = std::make_unique<fem::StrikerImpact>(incident, transmitted, 0.0, k);
+          S.set("bar_contact.stiffness_N_per_m", k);
           direct->set_time_step(std::min(dt_bars, 0.9 * direct->critical_time_step()));
           direct->initialize(0.0);
           const auto phase = clock_type::now();
@@ -601,6 +639,10 @@ namespace kolsky::scenes
             }
           S.set("interface.peak_tensile_stress_Pa", peak);
           S.set("interface.time_of_peak_s", at);
+          // Two measurements of one quantity: the gauges' three-wave peak and
+          // the faces' own forces.
+          S.set("interface.peak_relative_difference_to_three_wave",
+                peak > 0 ? (waves.dynamic_tensile_strength - peak) / peak : std::nan(""));
         }
       if (with_specimen)
         {
@@ -644,6 +686,23 @@ namespace kolsky::scenes
                 hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
               if (c.time < first)
                 first = c.time, first_distance = std::hypot(c.x, c.y);
+            }
+          if (!cracks.empty())
+            {
+              // Where fracture starts: the median distance from the disc
+              // centre of the earliest tenth of the cracks (at least five).
+              std::vector<std::size_t> order(cracks.size());
+              for (std::size_t k = 0; k < order.size(); ++k)
+                order[k] = k;
+              std::stable_sort(order.begin(), order.end(),
+                               [&](auto a, auto b) { return cracks[a].time < cracks[b].time; });
+              const std::size_t n_first = std::min(cracks.size(), std::max<std::size_t>(5, cracks.size() / 10));
+              std::vector<double> distances;
+              for (std::size_t k = 0; k < n_first; ++k)
+                distances.push_back(std::hypot(cracks[order[k]].x, cracks[order[k]].y));
+              std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+              S.set("cracks.early_median_distance_from_centre_m", distances[distances.size() / 2]);
+              S.set("cracks.early_count", n_first);
             }
           ctx.results.write_vector("/dem/tension_crack_orientation_histogram", hist, "count per 10 degrees from the loading axis");
           if (!cracks.empty())
