@@ -230,6 +230,9 @@ namespace kolsky::scenes
     private:
       std::unique_ptr<dem::Model> make_specimen(RunContext &ctx);
       void write_snapshot(RunContext &ctx, const dem::Model &model, double t, unsigned index) const;
+      /// The axial nodes of a bar, placed along the global x axis from `x0`
+      /// (its x = 0 end), with their axial displacement and velocity.
+      static void write_bar_snapshot(const std::string &path, fem::Bar &bar, double x0, double t);
 
       fem::BarSettings incident_, transmitted_;
       fem::PulseInput pulse_;
@@ -323,6 +326,25 @@ namespace kolsky::scenes
       cloud.tensors = {{"stress", stress}};
       const std::string name = "particles_" + std::to_string(index) + ".vtu";
       io::write_vtu((ctx.output_folder / name).string(), cloud, t);
+    }
+
+    void ShpbScene::write_bar_snapshot(const std::string &path, fem::Bar &bar, double x0, double t)
+    {
+      io::PointCloud cloud;
+      std::vector<double> u, v;
+      const auto &displacement = bar.displacement();
+      const auto &velocity = bar.velocity();
+      for (unsigned i = 0; i < bar.n_dofs(); ++i)
+        if (bar.dof_component(i) == 0)
+          {
+            const auto point = bar.dof_point(i);
+            cloud.x.push_back(x0 + point[0]);
+            cloud.y.push_back(point[1]);
+            u.push_back(displacement[i]);
+            v.push_back(velocity[i]);
+          }
+      cloud.scalars = {{"axial_displacement", u}, {"axial_velocity", v}};
+      io::write_vtu(path, cloud, t);
     }
 
     void ShpbScene::run(RunContext &ctx)
@@ -553,7 +575,14 @@ namespace kolsky::scenes
                   next_dem_sample += dem_interval_;
                 }
               while (snapshot < snapshots_.size() && t - t_arrival >= snapshots_[snapshot])
-                write_snapshot(ctx, *model, t, snapshot++);
+                {
+                  const std::string n = std::to_string(snapshot);
+                  write_bar_snapshot((ctx.output_folder / ("incident_bar_" + n + ".vtu")).string(), incident,
+                                     model->wall_spec(wall_in).a.x - incident_.length, t);
+                  write_bar_snapshot((ctx.output_folder / ("transmitted_bar_" + n + ".vtu")).string(), transmitted,
+                                     model->wall_spec(wall_out).a.x, t);
+                  write_snapshot(ctx, *model, t, snapshot++);
+                }
               RunContext::throw_if_stop_requested();
               ctx.results.flush_if_due();
               output_seconds += seconds_since(out0);
@@ -777,6 +806,7 @@ namespace kolsky::scenes
       S.set("paper_test1.strain_rate_per_s", 9.0);
       S.set("paper_test1.equilibrium_window_xi_s", std::vector<double>{50e-6, 106e-6});
       S.set("paper_test1.crack_velocity_m_per_s", 1136.0);
+      S.set("fields.particle_snapshots", std::size_t(snapshot));
       S.set("wall_time_s.specimen_build", build_seconds);
       S.set("wall_time_s.dem", dem_seconds);
       S.set("wall_time_s.bars", bar_seconds);
