@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
@@ -127,7 +128,8 @@ namespace kolsky::analysis
     r.incident_impedance = setup.incident_bar.impedance();
     r.transmitted_impedance = setup.transmitted_bar.impedance();
     const double separation = 2 * travel_a; // incident and reflected parts at gauge A split here
-    const double end = std::min(record.time.back() - t_front - separation, record.time.back() - t_front - travel_a - travel_b);
+    const double end = std::min({record.time.back() - t_front - separation, record.time.back() - t_front - travel_a - travel_b,
+                                 setup.specimen_present_until - t_front - travel_a});
     if (end <= 0)
       throw std::invalid_argument("the record ends before the reflected and transmitted waves are complete: record "
                                   "longer, or check the gauge distances");
@@ -169,6 +171,16 @@ namespace kolsky::analysis
     r.stress_rate_fit = fit_line(r.time, r.tensile_stress, i10, i90 + 1).slope;
     r.stress_rate_secant = r.time_of_peak > 0 ? *peak / r.time_of_peak : std::nan("");
     r.strain_rate = r.stress_rate_fit / setup.static_modulus;
+    // A maximum in the last 2 % of the record is where the record stops, not
+    // where the specimen failed: the strength is then only a lower bound.
+    if (ip + 1 >= r.time.size() || r.time[ip] >= 0.98 * r.time.back())
+      {
+        std::ostringstream rising;
+        rising << "the stress still rises at the end of the analysed record (" << r.time.back() * 1e6
+               << " us after the front): the peak is a lower bound of the strength; lengthen the record (for a "
+                  "simulation, Integration/Specimen time)";
+        r.warning = r.warning.empty() ? rising.str() : r.warning + "; " + rising.str();
+      }
 
     // Equilibrium is judged only where the specimen is loaded: near zero force
     // the ratio is noise.

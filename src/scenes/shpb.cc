@@ -653,6 +653,8 @@ namespace kolsky::scenes
       setup_.gauge_b_to_specimen = gauges_.transmitted_position;
       setup_.specimen_diameter = diameter;
       setup_.specimen_thickness = thickness;
+      if (with_specimen)
+        setup_.specimen_present_until = t_specimen_end;
       const auto waves = analysis::analyse_three_waves(record, setup_);
       analysis::write_three_wave(waves, ctx.results, S);
 
@@ -816,6 +818,8 @@ namespace kolsky::scenes
                 << waves.time_of_peak * 1e6 << " us (paper 29.5 MPa at 78 us); stress rate "
                 << waves.stress_rate_fit / 1e9 << " GPa/s (378); strain rate " << waves.strain_rate << " /s (9.0)"
                 << std::endl;
+      if (!waves.warning.empty())
+        std::cout << "shpb: warning: " << waves.warning << std::endl;
     }
   } // namespace
 

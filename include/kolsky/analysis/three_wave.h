@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,10 @@ namespace kolsky::analysis
     /// whichever is larger.
     double start_fraction = 0.005;
     double equilibrium_tolerance = 0.05; // |eta| and |xi| limits of the windows
+    /// Record time until which the specimen sits between the bars, s (in a
+    /// simulation, the end of the specimen phase; infinite for a lab record).
+    /// Waves that left the faces later are not analysed.
+    double specimen_present_until = INFINITY;
   };
 
   /// The three-wave analysis of SPEC section 4: waves shifted to the specimen

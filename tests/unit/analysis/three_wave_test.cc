@@ -120,3 +120,21 @@ TEST(ThreeWave, BridgeConversion)
   // Quarter bridge, GF 2, 10 V, gain 100: 1 V is 4 / (2 * 10 * 100) = 2e-3 strain.
   EXPECT_DOUBLE_EQ(bridge_voltage_to_strain(1.0, 2.0, 10.0, 100.0), 2e-3);
 }
+
+TEST(ThreeWave, AnalysesOnlyWhileTheSpecimenIsPresentAndFlagsARisingEnd)
+{
+  Synthetic s;
+  s.build();
+  const double c = s.setup.incident_bar.wave_speed();
+  // The specimen leaves 40 us after the front reached it, while the
+  // transmitted force still rises (its peak is at delay + T/2 = 70 us).
+  s.setup.specimen_present_until = s.t_start + s.setup.gauge_a_to_specimen / c + 40e-6;
+  const auto r = analyse_three_waves(s.record, s.setup);
+  EXPECT_NEAR(r.time.back(), 40e-6, 0.2e-6);
+  EXPECT_NEAR(r.time_of_peak, r.time.back(), 0.2e-6);
+  EXPECT_NE(r.warning.find("still rises"), std::string::npos) << r.warning;
+
+  Synthetic whole;
+  whole.build();
+  EXPECT_EQ(analyse_three_waves(whole.record, whole.setup).warning.find("still rises"), std::string::npos);
+}
