@@ -251,8 +251,7 @@ namespace kolsky::coupling
     using clock = std::chrono::steady_clock;
     auto since = [](clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); };
     auto t0 = clock::now();
-    model_.half_kick(dt);
-    model_.drift(dt);
+    model_.half_kick_and_drift(dt);
     timing_.dem += since(t0);
     t0 = clock::now();
     for (fem::Bar *bar : bars)

@@ -2,5 +2,7 @@ kolsky_add_module(NAME dem
   SOURCES model.cc model_io.cc lattice.cc benchmark.cc measurement.cc
   DEPENDS kolsky_core kolsky_io Eigen3::Eigen)
 # sqrt without the errno branch (the result bits are the same: IEEE sqrt is
-# correctly rounded either way).
-target_compile_options(kolsky_dem PRIVATE -fno-math-errno)
+# correctly rounded either way). -fno-trapping-math lets the contact kernel's
+# selections be if-converted and vectorised (values are unchanged; only FP
+# exception flags, which nothing reads, may be raised differently).
+target_compile_options(kolsky_dem PRIVATE -fno-math-errno -fno-trapping-math)

@@ -19,6 +19,11 @@ namespace kolsky::dem
 
     inline std::size_t blocks_of(std::size_t n) { return (n + block - 1) / block; }
 
+    // std::min / std::max by value: those by reference make the vectoriser
+    // see loads from temporaries under a condition and give up.
+    inline double min_of(double a, double b) { return b < a ? b : a; }
+    inline double max_of(double a, double b) { return a < b ? b : a; }
+
     std::string format_number(double v)
     {
       std::ostringstream s;
@@ -503,92 +508,145 @@ namespace kolsky::dem
 
   // ------------------------------------------------------------ integration
 
-  void Model::half_kick(double dt)
+  // One pass for the kick and, with Drift, the drift that follows it (the
+  // arithmetic per particle is that of half_kick then drift).
+  template <bool Drift>
+  void Model::kick_impl(double dt)
   {
-    const std::size_t n = p_.size();
-    const double h      = 0.5 * dt;
-    const double alpha  = opt_.local_damping;
-    scratch_.assign(blocks_of(n), 0.0);
-    double *vx = p_.vx.data(), *vy = p_.vy.data(), *om = p_.omega.data();
-    const double *fx = p_.fx.data(), *fy = p_.fy.data(), *mo = p_.moment.data();
-    const double *ma = p_.mass.data(), *in = p_.inertia.data();
-    const std::uint8_t *fix = p_.fixity.data();
-    double *sums = scratch_.data();
-    for_blocks(n, [&](std::size_t b, std::size_t lo, std::size_t hi) {
+    const std::size_t n  = p_.size();
+    const std::size_t nb = blocks_of(n);
+    scratch_.assign(2 * nb, 0.0);
+    for_blocks(n, [this, dt](std::size_t b, std::size_t lo, std::size_t hi) {
+      const double h     = 0.5 * dt;
+      const double alpha = opt_.local_damping;
+      double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data(), *__restrict om = p_.omega.data();
+      double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict rot = p_.rotation.data();
+      const double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict mo = p_.moment.data();
+      const double *__restrict ma = p_.mass.data(), *__restrict in = p_.inertia.data();
+      const std::uint8_t *__restrict fix = p_.fixity.data();
+      double vmax2 = 0;
+      auto drift_one = [&](std::size_t q) {
+        if constexpr (Drift)
+          {
+            x[q] += dt * vx[q];
+            y[q] += dt * vy[q];
+            rot[q] += dt * om[q];
+            vmax2 = max_of(vmax2, vx[q] * vx[q] + vy[q] * vy[q]);
+          }
+        else
+          (void)q;
+      };
+      double dissipated = 0;
       if (alpha == 0.0)
         {
+          // Branch-free so that it vectorises: a held dof keeps its value by
+          // selection (not by adding zero), exactly as if it were skipped.
+          constexpr std::size_t chunk = 256;
+          double hx[chunk], hy[chunk], hr[chunk];
+          for (std::size_t q0 = lo; q0 < hi; q0 += chunk)
+            {
+              const std::size_t len = std::min(chunk, hi - q0);
+              for (std::size_t u = 0; u < len; ++u)
+                {
+                  const std::uint8_t f = fix[q0 + u];
+                  hx[u] = (f & fix_x) ? 1.0 : 0.0;
+                  hy[u] = (f & fix_y) ? 1.0 : 0.0;
+                  hr[u] = (f & fix_rotation) ? 1.0 : 0.0;
+                }
+              double vm = 0; // max of |v|^2, exact in any order
+#pragma omp simd reduction(max : vm)
+              for (std::size_t u = 0; u < len; ++u)
+                {
+                  const std::size_t q = q0 + u;
+                  const double hw = h / (ma[q] * in[q]); // one division for h/m and h/I
+                  const double hm = hw * in[q], hi_ = hw * ma[q];
+                  const double nvx = vx[q] + hm * fx[q], nvy = vy[q] + hm * fy[q], nom = om[q] + hi_ * mo[q];
+                  const double ux = hx[u] != 0.0 ? vx[q] : nvx;
+                  const double uy = hy[u] != 0.0 ? vy[q] : nvy;
+                  const double uo = hr[u] != 0.0 ? om[q] : nom;
+                  vx[q] = ux;
+                  vy[q] = uy;
+                  om[q] = uo;
+                  if constexpr (Drift)
+                    {
+                      x[q] += dt * ux;
+                      y[q] += dt * uy;
+                      rot[q] += dt * uo;
+                      vm = max_of(vm, ux * ux + uy * uy);
+                    }
+                }
+              vmax2 = max_of(vmax2, vm);
+            }
+        }
+      else
+        {
+          // PFC local damping: F_d = -alpha |F| sign(v) a component; its work is
+          // F_d times the mean velocity of the kick, which is exactly the part of
+          // the kinetic-energy change it causes.
+          auto damp = [&](double &v, double force, double hw) {
+            const double fd = v > 0 ? -alpha * std::fabs(force) : (v < 0 ? alpha * std::fabs(force) : 0.0);
+            const double v0 = v;
+            v += hw * (force + fd);
+            dissipated -= fd * 0.5 * (v0 + v) * h;
+          };
           for (std::size_t q = lo; q < hi; ++q)
             {
               const std::uint8_t f = fix[q];
-              const double hw = h / (ma[q] * in[q]); // one division for h/m and h/I
-              const double hm = hw * in[q], hi_ = hw * ma[q];
-              if (f == 0)
-                {
-                  vx[q] += hm * fx[q];
-                  vy[q] += hm * fy[q];
-                  om[q] += hi_ * mo[q];
-                }
-              else
-                {
-                  if (!(f & fix_x))
-                    vx[q] += hm * fx[q];
-                  if (!(f & fix_y))
-                    vy[q] += hm * fy[q];
-                  if (!(f & fix_rotation))
-                    om[q] += hi_ * mo[q];
-                }
+              const double hm = 1.0 / ma[q] * h, hi_ = 1.0 / in[q] * h;
+              if (!(f & fix_x))
+                damp(vx[q], fx[q], hm);
+              if (!(f & fix_y))
+                damp(vy[q], fy[q], hm);
+              if (!(f & fix_rotation))
+                damp(om[q], mo[q], hi_);
+              drift_one(q);
             }
-          return;
         }
-      // PFC local damping: F_d = -alpha |F| sign(v) a component; its work is
-      // F_d times the mean velocity of the kick, which is exactly the part of
-      // the kinetic-energy change it causes.
-      double dissipated = 0;
-      auto damp = [&](double &v, double force, double hw) {
-        const double fd = v > 0 ? -alpha * std::fabs(force) : (v < 0 ? alpha * std::fabs(force) : 0.0);
-        const double v0 = v;
-        v += hw * (force + fd);
-        dissipated -= fd * 0.5 * (v0 + v) * h;
-      };
-      for (std::size_t q = lo; q < hi; ++q)
-        {
-          const std::uint8_t f = fix[q];
-          const double hm = 1.0 / ma[q] * h, hi_ = 1.0 / in[q] * h;
-          if (!(f & fix_x))
-            damp(vx[q], fx[q], hm);
-          if (!(f & fix_y))
-            damp(vy[q], fy[q], hm);
-          if (!(f & fix_rotation))
-            damp(om[q], mo[q], hi_);
-        }
-      sums[b] = dissipated;
+      scratch_[2 * b]     = dissipated;
+      scratch_[2 * b + 1] = vmax2;
     });
-    if (alpha != 0.0)
-      for (double s : scratch_)
-        local_damp_ += s;
+    if (opt_.local_damping != 0.0)
+      for (std::size_t b = 0; b < nb; ++b)
+        local_damp_ += scratch_[2 * b];
+    if constexpr (Drift)
+      {
+        double vmax2 = 0;
+        for (std::size_t b = 0; b < nb; ++b)
+          vmax2 = std::max(vmax2, scratch_[2 * b + 1]);
+        finish_drift(dt, vmax2);
+      }
   }
+
+  void Model::half_kick(double dt) { kick_impl<false>(dt); }
+
+  void Model::half_kick_and_drift(double dt) { kick_impl<true>(dt); }
 
   void Model::drift(double dt)
   {
     const std::size_t n = p_.size();
     scratch_.assign(blocks_of(n), 0.0);
-    double *x = p_.x.data(), *y = p_.y.data(), *rot = p_.rotation.data();
-    const double *vx = p_.vx.data(), *vy = p_.vy.data(), *om = p_.omega.data();
-    double *sums = scratch_.data();
-    for_blocks(n, [&](std::size_t b, std::size_t lo, std::size_t hi) {
-      double vmax2 = 0;
+    for_blocks(n, [this, dt](std::size_t b, std::size_t lo, std::size_t hi) {
+      double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict rot = p_.rotation.data();
+      const double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data(), *__restrict om = p_.omega.data();
+      double vmax2 = 0; // max of |v|^2, exact in any order
+#pragma omp simd reduction(max : vmax2)
       for (std::size_t q = lo; q < hi; ++q)
         {
           x[q] += dt * vx[q];
           y[q] += dt * vy[q];
           rot[q] += dt * om[q];
-          vmax2 = std::max(vmax2, vx[q] * vx[q] + vy[q] * vy[q]);
+          vmax2 = max_of(vmax2, vx[q] * vx[q] + vy[q] * vy[q]);
         }
-      sums[b] = vmax2;
+      scratch_[b] = vmax2;
     });
     double vmax2 = 0;
     for (double s : scratch_)
       vmax2 = std::max(vmax2, s);
+    finish_drift(dt, vmax2);
+  }
+
+  void Model::finish_drift(double dt, double vmax2)
+  {
     if (!std::isfinite(vmax2))
       throw core::RunAborted("DEM: a particle velocity became infinite or NaN at t = " +
                              format_number(time_) + " s (time step too large or a blow-up)");
@@ -608,8 +666,7 @@ namespace kolsky::dem
   {
     if (!forces_valid_)
       compute_forces();
-    half_kick(dt);
-    drift(dt);
+    half_kick_and_drift(dt);
     compute_forces();
     half_kick(dt);
     ++steps_;
@@ -648,148 +705,201 @@ namespace kolsky::dem
       reset_energy_account();
   }
 
+  // The contact kernel over contacts [lo, hi) of block b. The loop is free
+  // of branches so that it vectorises: every part (linear contact, bond,
+  // damping) is evaluated for every contact and the results are selected,
+  // with the operations of the branching kernel in the same order, so that
+  // every result has the same bits. In a touching packing the sign of the
+  // gap is a coin toss, so branches on it would mispredict half the time.
+  template <bool Damped>
+  void Model::contact_block(std::size_t b, std::size_t lo, std::size_t hi)
+  {
+    const double dt    = last_dt_;
+    const double t     = opt_.thickness;
+    const double beta  = params_.beta;
+    const double zeta2 = 2 * opt_.viscous_damping;
+    const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data();
+    const double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data();
+    const double *__restrict om = p_.omega.data(), *__restrict rad = p_.radius.data();
+    const double *__restrict mass = p_.mass.data();
+    const std::uint32_t *__restrict ci = c_.i.data(), *__restrict cj = c_.j.data();
+    std::uint8_t *__restrict st       = c_.state.data();
+    const std::uint8_t *__restrict kl = c_.klass.data();
+    double *__restrict fsl = c_.fs_linear.data(), *__restrict fsb = c_.fs_bond.data();
+    double *__restrict mb = c_.m_bond.data();
+    const float *__restrict g0 = c_.gap_bond.data(), *__restrict sig = c_.tensile.data();
+    const float *__restrict coh = c_.cohesion.data();
+    double *__restrict ofx = c_.fx.data(), *__restrict ofy = c_.fy.data();
+    double *__restrict omi = c_.mi.data(), *__restrict omj = c_.mj.data();
+    const ClassCoefficients *__restrict coef = coef_.data();
+
+    // What the vector loop cannot do in contact order goes through small
+    // buffers: the energy sums (so that they are summed in contact order),
+    // the divisions of the rare slip terms, and the break bookkeeping.
+    constexpr double sliding = 1, opened_near = 2, opened_far = 3; // slip_kind, else 0
+    constexpr std::size_t chunk = 128;
+    double slip_kind[chunk], slip_num[chunk], slip_fs[chunk], slip_ks[chunk];
+    double e_visc[chunk], mode[chunk], bond_on[chunk];
+    std::uint32_t cls[chunk];
+    double slip = 0, visc = 0, breaks = 0;
+    for (std::size_t c0 = lo; c0 < hi; c0 += chunk)
+      {
+        const std::size_t len = std::min(chunk, hi - c0);
+        // The byte arrays widened first: bytes in the vector loop would make
+        // it 16 contacts wide and spill.
+        for (std::size_t u = 0; u < len; ++u)
+          {
+            cls[u]     = kl[c0 + u];
+            bond_on[u] = (st[c0 + u] & contact_bonded) ? 1.0 : 0.0;
+          }
+#pragma omp simd
+        for (std::size_t u = 0; u < len; ++u)
+          {
+            const std::size_t c   = c0 + u;
+            const std::uint32_t i = ci[c], j = cj[c];
+            const ClassCoefficients &k = coef[cls[u]];
+            const double bonded = bond_on[u];
+            const double dx = x[j] - x[i], dy = y[j] - y[i];
+            const double d2 = dx * dx + dy * dy;
+            const double ri = rad[i], rj = rad[j], L = ri + rj;
+            // an unbonded pair apart has no force (the branching kernel skips it)
+            const double active = max_of(bonded, d2 < L * L ? 1.0 : 0.0);
+            const double d      = std::sqrt(d2);
+            const double rmin   = min_of(ri, rj);
+            // one division for 1/d, 1/L and 1/rmin (divisions dominate the kernel)
+            const double inv_all = 1.0 / (d * L * rmin);
+            const double inv = L * rmin * inv_all, inv_L = d * rmin * inv_all, inv_r = d * L * inv_all;
+            const double nx = dx * inv, ny = dy * inv;
+            const double g = d - L;
+            const double di = ri + 0.5 * g, dj = rj + 0.5 * g;
+            const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
+            const double vs  = -dvx * ny + dvy * nx - (om[i] * di + om[j] * dj);
+            const double dus = vs * dt;
+            const double geo = 2.0 * rmin * t * inv_L;
+
+            // linear part: linear_contact() of contact_law.h
+            const double on     = g < 0 ? 1.0 : 0.0;
+            const double fs_old = fsl[c];
+            const double kn = geo * k.e_lin, ks = kn * k.inv_ratio_lin;
+            const double fn_lin = kn * g;
+            const double trial  = fs_old + ks * dus;
+            const double limit  = -k.mu * fn_lin;
+            // the Coulomb cap: +-limit when |trial| > limit (limit >= 0 while touching)
+            const double fs_new = max_of(-limit, min_of(limit, trial));
+            const double fs_lin = on * fs_new;
+            fsl[c]              = fs_lin;
+            // a sliding contact dissipates (fs + fnew)(trial - fnew) / 2ks, one
+            // that opens drops the energy fs^2 / 2ks of its spring
+            const double slides = std::fabs(trial) > limit ? 1.0 : 0.0;
+            const double has_ks = ks > 0.0 ? 1.0 : 0.0, had_fs = fs_old != 0.0 ? 1.0 : 0.0;
+            slip_kind[u] = on * slides * has_ks * sliding +
+                           (1.0 - on) * had_fs * (active * has_ks * opened_near + (1.0 - active) * opened_far);
+            slip_num[u] = 0.5 * (fs_old + fs_new) * (trial - fs_new);
+            slip_fs[u]  = fs_old;
+            slip_ks[u]  = ks;
+
+            // bond part: parallel_bond() of contact_law.h written out with the
+            // reciprocals above: A = 2 rbar t, rbar / I_b = 3 / (2 t rbar^2).
+            // An unbonded contact keeps its zero bond force and moment.
+            const double inv_A   = 0.5 * inv_r / t;
+            const double I_b     = t * 8.0 * rmin * rmin * rmin / 12.0;
+            const double kn_b    = geo * k.e_bond, ks_b = kn_b * k.inv_ratio_bond;
+            const double fn      = kn_b * (g - double(g0[c]));
+            const double fsb_old = fsb[c], mb_old = mb[c];
+            const double fs      = fsb_old + ks_b * dus;
+            const double m       = mb_old + k.e_bond * inv_L * I_b * (om[j] - om[i]) * dt;
+            // fs_bond / m_bond of a bond that breaks keep their last values for the crack log
+            fsb[c]               = bonded * fs + (1.0 - bonded) * fsb_old;
+            mb[c]                = bonded * m + (1.0 - bonded) * mb_old;
+            const double sigma_n = fn * inv_A;
+            const double sigma   = sigma_n + beta * std::fabs(m) * 1.5 * inv_r * inv_r / t;
+            const double tau_max = sigma_n <= 0.0 ? double(coh[c]) - sigma_n * k.tan_phi : double(coh[c]);
+            const bool tension   = sigma >= double(sig[c]);
+            const bool shear     = std::fabs(fs) * inv_A >= tau_max; // counts only without tension
+            const double keep    = bonded * ((tension || shear) ? 0.0 : 1.0);
+            mode[u]              = bonded * (tension ? 1.0 : (shear ? 2.0 : 0.0));
+
+            // Selections by products with 1 or 0 are exact for finite values
+            // (up to the sign of a zero, which no sum keeps).
+            double Fn = on * fn_lin + keep * fn, Fs = fs_lin + keep * fs;
+            const double M = keep * m;
+            if constexpr (Damped)
+              {
+                const double kn_sum = on * kn + keep * kn_b, ks_sum = on * ks + keep * ks_b;
+                const double meff   = mass[i] * mass[j] / (mass[i] + mass[j]);
+                const double cn = zeta2 * std::sqrt(meff * kn_sum), cs = zeta2 * std::sqrt(meff * ks_sum);
+                const double vn = dvx * nx + dvy * ny;
+                Fn += cn * vn;
+                Fs += cs * vs;
+                e_visc[u] = (cn * vn * vn + cs * vs * vs) * dt;
+              }
+            else
+              (void)mass, (void)zeta2;
+            ofx[c] = Fn * nx - Fs * ny;
+            ofy[c] = Fn * ny + Fs * nx;
+            omi[c] = di * Fs + M;
+            omj[c] = dj * Fs - M;
+          }
+        for (std::size_t u = 0; u < len; ++u)
+          {
+            const std::size_t c = c0 + u;
+            if (slip_kind[u] == sliding)
+              slip += slip_num[u] / slip_ks[u];
+            else if (slip_kind[u] == opened_near)
+              slip += 0.5 * slip_fs[u] * slip_fs[u] / slip_ks[u];
+            else if (slip_kind[u] == opened_far)
+              {
+                // the stiffness the branching kernel takes for a pair apart
+                const ClassCoefficients &k = coef[cls[u]];
+                const double ks = pfc_normal_stiffness(k.e_lin, rad[ci[c]], rad[cj[c]], t) * k.inv_ratio_lin;
+                if (ks > 0)
+                  slip += 0.5 * slip_fs[u] * slip_fs[u] / ks;
+              }
+            if constexpr (Damped)
+              visc += e_visc[u];
+            if (mode[u] != 0.0)
+              {
+                st[c] = std::uint8_t((st[c] & ~contact_bonded) | contact_was_bonded | contact_broke_now |
+                                     (mode[u] == 2.0 ? contact_broke_shear : 0));
+                breaks += 1;
+              }
+          }
+      }
+    double *sums    = scratch_.data();
+    sums[3 * b]     = slip;
+    sums[3 * b + 1] = visc;
+    sums[3 * b + 2] = breaks;
+  }
+
   void Model::compute_contact_forces()
   {
     const std::size_t nc = c_.size();
-    const double dt      = last_dt_;
-    const double t       = opt_.thickness;
-    const double beta    = params_.beta;
-    const double zeta    = opt_.viscous_damping;
     const std::size_t nb = blocks_of(nc);
     scratch_.assign(3 * nb, 0.0);
-    double *sums = scratch_.data();
-
-    const double *x = p_.x.data(), *y = p_.y.data(), *vx = p_.vx.data(), *vy = p_.vy.data();
-    const double *om = p_.omega.data(), *rad = p_.radius.data(), *mass = p_.mass.data();
-    const std::uint32_t *ci = c_.i.data(), *cj = c_.j.data();
-    std::uint8_t *st         = c_.state.data();
-    const std::uint8_t *kl   = c_.klass.data();
-    double *fsl = c_.fs_linear.data(), *fsb = c_.fs_bond.data(), *mb = c_.m_bond.data();
-    const float *g0 = c_.gap_bond.data(), *sig = c_.tensile.data(), *coh = c_.cohesion.data();
-    double *ofx = c_.fx.data(), *ofy = c_.fy.data(), *omi = c_.mi.data(), *omj = c_.mj.data();
-    const ClassCoefficients *coef = coef_.data();
-
-    for_blocks(nc, [&](std::size_t b, std::size_t lo, std::size_t hi) {
-      double slip = 0, visc = 0, breaks = 0;
-      for (std::size_t c = lo; c < hi; ++c)
-        {
-          const std::uint32_t i = ci[c], j = cj[c];
-          const double dx = x[j] - x[i], dy = y[j] - y[i];
-          const double d2 = dx * dx + dy * dy;
-          const double ri = rad[i], rj = rad[j], L = ri + rj;
-          const std::uint8_t s = st[c];
-          const bool bonded    = (s & contact_bonded) != 0;
-          if (!bonded && d2 >= L * L)
-            {
-              if (fsl[c] != 0.0)
-                {
-                  const double ks = pfc_normal_stiffness(coef[kl[c]].e_lin, ri, rj, t) * coef[kl[c]].inv_ratio_lin;
-                  if (ks > 0)
-                    slip += 0.5 * fsl[c] * fsl[c] / ks;
-                }
-              fsl[c] = 0;
-              ofx[c] = ofy[c] = omi[c] = omj[c] = 0;
-              continue;
-            }
-          const double d    = std::sqrt(d2);
-          const double rmin = std::min(ri, rj);
-          // one division for 1/d, 1/L and 1/rmin (divisions dominate the kernel)
-          const double inv_all = 1.0 / (d * L * rmin);
-          const double inv = L * rmin * inv_all, inv_L = d * rmin * inv_all, inv_r = d * L * inv_all;
-          const double nx = dx * inv, ny = dy * inv;
-          const double g = d - L;
-          const double di = ri + 0.5 * g, dj = rj + 0.5 * g;
-          const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-          const double vs  = -dvx * ny + dvy * nx - (om[i] * di + om[j] * dj);
-          const double dus = vs * dt;
-          const ClassCoefficients &k = coef[kl[c]];
-          const double geo = 2.0 * rmin * t * inv_L;
-
-          double Fn = 0, Fs = 0, M = 0, kn_sum = 0, ks_sum = 0;
-          if (g < 0)
-            {
-              const double kn = geo * k.e_lin, ks = kn * k.inv_ratio_lin;
-              Fn += linear_contact(kn, ks, k.mu, g, dus, fsl[c], slip);
-              Fs += fsl[c];
-              kn_sum += kn;
-              ks_sum += ks;
-            }
-          else if (fsl[c] != 0.0)
-            {
-              const double ks = geo * k.e_lin * k.inv_ratio_lin;
-              if (ks > 0)
-                slip += 0.5 * fsl[c] * fsl[c] / ks;
-              fsl[c] = 0;
-            }
-          if (bonded)
-            {
-              // parallel_bond() of contact_law.h written out with the
-              // reciprocals above: A = 2 rbar t, rbar / I_b = 3 / (2 t rbar^2)
-              const double inv_A = 0.5 * inv_r / t;
-              const double I_b   = t * 8.0 * rmin * rmin * rmin / 12.0;
-              const double kn_b  = geo * k.e_bond, ks_b = kn_b * k.inv_ratio_bond;
-              const double fn    = kn_b * (g - double(g0[c]));
-              const double fs    = fsb[c] + ks_b * dus;
-              const double m     = mb[c] + k.e_bond * inv_L * I_b * (om[j] - om[i]) * dt;
-              fsb[c] = fs;
-              mb[c]  = m;
-              const double sigma_n = fn * inv_A;
-              const double sigma   = sigma_n + beta * std::fabs(m) * 1.5 * inv_r * inv_r / t;
-              const double tau_max = sigma_n <= 0.0 ? double(coh[c]) - sigma_n * k.tan_phi : double(coh[c]);
-              const bool tension   = sigma >= double(sig[c]);
-              const bool shear     = !tension && std::fabs(fs) * inv_A >= tau_max;
-              if (!tension && !shear)
-                {
-                  Fn += fn;
-                  Fs += fs;
-                  M = m;
-                  kn_sum += kn_b;
-                  ks_sum += ks_b;
-                }
-              else
-                {
-                  // fs_bond / m_bond keep their last values for the crack log
-                  st[c] = std::uint8_t((s & ~contact_bonded) | contact_was_bonded | contact_broke_now |
-                                       (shear ? contact_broke_shear : 0));
-                  breaks += 1;
-                }
-            }
-          if (zeta > 0 && kn_sum > 0)
-            {
-              const double meff = mass[i] * mass[j] / (mass[i] + mass[j]);
-              const double cn = 2 * zeta * std::sqrt(meff * kn_sum), cs = 2 * zeta * std::sqrt(meff * ks_sum);
-              const double vn = dvx * nx + dvy * ny;
-              Fn += cn * vn;
-              Fs += cs * vs;
-              visc += (cn * vn * vn + cs * vs * vs) * dt;
-            }
-          ofx[c] = Fn * nx - Fs * ny;
-          ofy[c] = Fn * ny + Fs * nx;
-          omi[c] = di * Fs + M;
-          omj[c] = dj * Fs - M;
-        }
-      sums[3 * b]     = slip;
-      sums[3 * b + 1] = visc;
-      sums[3 * b + 2] = breaks;
-    });
+    if (opt_.viscous_damping > 0)
+      for_blocks(nc, [this](std::size_t b, std::size_t lo, std::size_t hi) { contact_block<true>(b, lo, hi); });
+    else
+      for_blocks(nc, [this](std::size_t b, std::size_t lo, std::size_t hi) { contact_block<false>(b, lo, hi); });
     for (std::size_t b = 0; b < nb; ++b)
       {
-        slip_ += sums[3 * b];
-        visc_damp_ += sums[3 * b + 1];
+        slip_ += scratch_[3 * b];
+        visc_damp_ += scratch_[3 * b + 1];
       }
     // keep the per-block break counts for log_breaks
     for (std::size_t b = 0; b < nb; ++b)
-      scratch_[b] = sums[3 * b + 2];
+      scratch_[b] = scratch_[3 * b + 2];
     scratch_.resize(nb);
   }
 
   void Model::gather()
   {
     const std::size_t n = p_.size();
-    double *fx = p_.fx.data(), *fy = p_.fy.data(), *mo = p_.moment.data();
-    const double *cfx = c_.fx.data(), *cfy = c_.fy.data(), *cmi = c_.mi.data(), *cmj = c_.mj.data();
-    const std::uint32_t *fi = first_i_.data(), *fj = first_j_.data(), *bj = by_j_.data();
-    for_blocks(n, [&](std::size_t, std::size_t lo, std::size_t hi) {
+    for_blocks(n, [this](std::size_t, std::size_t lo, std::size_t hi) {
+      double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict mo = p_.moment.data();
+      const double *__restrict cfx = c_.fx.data(), *__restrict cfy = c_.fy.data();
+      const double *__restrict cmi = c_.mi.data(), *__restrict cmj = c_.mj.data();
+      const std::uint32_t *__restrict fi = first_i_.data(), *__restrict fj = first_j_.data();
+      const std::uint32_t *__restrict bj = by_j_.data();
       for (std::size_t q = lo; q < hi; ++q)
         {
           double sx = 0, sy = 0, sm = 0;
@@ -817,7 +927,8 @@ namespace kolsky::dem
   {
     const double dt = last_dt_;
     const double t  = opt_.thickness;
-    std::vector<Vec2> force_old(walls_.size());
+    std::vector<Vec2> &force_old = wall_force_old_; // a member: no allocation per step
+    force_old.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w)
       {
         force_old[w]            = walls_[w].force;

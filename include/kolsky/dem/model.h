@@ -11,7 +11,8 @@
 //     model.compute_forces();  // contacts, bonds, cracks, wall forces
 //     ...read wall_force() of the faces...
 //     model.half_kick(dt);
-// or model.step(dt) for the four at once. Call compute_forces() once before
+// or model.step(dt) for the four at once (half_kick_and_drift(dt) does the
+// first two in one pass). Call compute_forces() once before
 // the first step (step() does it when needed).
 
 #include <kolsky/dem/contact_law.h>
@@ -204,6 +205,9 @@ namespace kolsky::dem
 
     void half_kick(double dt);
     void drift(double dt);
+    /// half_kick(dt) then drift(dt) in one pass over the particles, with the
+    /// same result bits (the two calls touch the same arrays twice).
+    void half_kick_and_drift(double dt);
     void compute_forces();
     void step(double dt);
     double time() const { return time_; }
@@ -270,8 +274,14 @@ namespace kolsky::dem
     bool needs_rebuild() const;
     void rebuild(double search_extra = 0.0);
     void compute_contact_forces();
+    template <bool Damped>
+    void contact_block(std::size_t b, std::size_t lo, std::size_t hi);
     void compute_wall_forces();
     void gather();
+    template <bool Drift>
+    void kick_impl(double dt);
+    // the rest of a drift once the particles moved: blow-up check, travel, walls, clock
+    void finish_drift(double dt, double vmax2);
     void log_breaks();
     BondProperties bond_properties(std::size_t c) const;
     template <class F>
@@ -311,5 +321,6 @@ namespace kolsky::dem
     std::vector<std::uint32_t> held_;
     std::vector<double> held_fx_, held_fy_, held_m_;
     mutable std::vector<double> scratch_; // block partial sums
+    std::vector<Vec2> wall_force_old_;    // compute_wall_forces' copy of the last wall forces
   };
 } // namespace kolsky::dem
