@@ -1,0 +1,183 @@
+#!/usr/bin/python3
+"""The paper's Test 1, figure by figure: runs the main job
+(params/shpb-granite-test1.prm, Table 3 as printed) and variants that change
+one cause at a time, then sets every case beside the paper.
+
+usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--cases a,b,...] [--threads N]
+                               [--report-only]
+
+Writes FOLDER/reproduction.md (the table), FOLDER/reproduction.csv and
+FOLDER/stress.png (sigma(t) of every case). --report-only rebuilds the report
+from runs already in FOLDER/runs.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
+
+STIFF_IG = ['Intergranular/Linear modulus=30e9', 'Intergranular/Bond modulus=30e9']
+# name -> (what changes, --set overrides on top of the main job)
+CASES = {
+    'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), 150 MPa smooth ramp', []),
+    'table3-40MPa': ('Table 3, incident amplitude 40 MPa', ['Pulse/Amplitude=40e6']),
+    'ig30': ('IG bond and linear moduli 30 GPa instead of 0.2 GPa', STIFF_IG),
+    'ig30-flat20': ('IG moduli 30 GPa and a flattened disc, 2 alpha = 20 deg', STIFF_IG + ['Specimen source/Flattening angle=20']),
+}
+
+PAPER = {'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'strain_rate_s': 9.0,
+         'xi_window_us': '50-106', 'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
+         'tg_tension_share': '0.25 static, 0.46 at 12.5 /s'}
+
+
+def find_kolsky(given):
+    candidates = [given] if given else []
+    candidates += [shutil.which('kolsky') or '', os.path.join(HERE, '../../build/src/kolsky')]
+    for c in candidates:
+        if c and os.access(c, os.X_OK):
+            return c
+    sys.exit('run.py: no kolsky executable found; pass --kolsky PATH')
+
+
+def run_case(kolsky, folder, overrides, threads):
+    command = [kolsky, MAIN_JOB, '--set', 'Output/Folder=' + folder]
+    if threads:
+        command += ['--set', 'Threads=%d' % threads]
+    for o in overrides:
+        command += ['--set', o]
+    print('run.py:', ' '.join(command), flush=True)
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        sys.exit('run.py: %s failed (exit %d):\n%s%s' % (' '.join(command), result.returncode, result.stdout,
+                                                       result.stderr))
+
+
+def disc_transit(folder):
+    """Time from the incident face's first load to the transmitted face's (s),
+    both at 2 % of the incident face's peak force, and that peak (N)."""
+    import h5py
+    import numpy as np
+    with h5py.File(os.path.join(folder, 'run.h5'), 'r') as f:
+        t = f['/series/dem/time_from_arrival'][:]
+        f_in = np.abs(f['/series/dem/force_incident_face'][:])
+        f_out = np.abs(f['/series/dem/force_transmitted_face'][:])
+    level = 0.02 * f_in.max()
+    if not (f_out > level).any():
+        return float('nan'), float(f_in.max())
+    return float(t[np.argmax(f_out > level)] - t[np.argmax(f_in > level)]), float(f_in.max())
+
+
+def collect(folder, name, what):
+    with open(os.path.join(folder, 'summary.json')) as f:
+        s = json.load(f)
+    transit, f_in_max = disc_transit(folder)
+    cracks = s.get('cracks', {})
+    diameter = s['specimen']['diameter_m']
+    return {
+        'case': name, 'what': what,
+        'peak_MPa': s['dynamic_tensile_strength_Pa'] / 1e6,
+        'time_of_peak_us': s['time_of_peak_s'] * 1e6,
+        'stress_rate_GPa_s': s['stress_rate_Pa_per_s'] / 1e9,
+        'strain_rate_s': s['strain_rate_per_s'],
+        'xi_window_us': '%.0f-%.0f' % tuple(x * 1e6 for x in s['equilibrium_window_xi_s']),
+        'crack_velocity_m_s': s.get('crack_velocity_m_per_s', float('nan')),
+        'ig_tension_share': cracks.get('ig_tension_share', float('nan')),
+        'tg_tension_share': cracks.get('tg_tension_share', float('nan')),
+        'cracks': cracks.get('total', 0),
+        'first_crack_from_centre_mm': cracks.get('first_distance_from_centre_m', float('nan')) * 1e3,
+        'reflected_peak_ratio': s['three_wave']['reflected_peak_ratio'],
+        'face_force_peak_kN': f_in_max / 1e3,
+        'transit_speed_m_s': diameter / transit if transit == transit and transit > 0 else float('nan'),
+        'warning': s.get('three_wave', {}).get('warning', ''),
+        'wall_s': s['run']['wall_time_s'],
+        'dem_s': s['wall_time_s']['dem'],
+    }
+
+
+COLUMNS = [('peak_MPa', 'peak sigma [MPa]', '%.2f'), ('time_of_peak_us', 'time of peak [us]', '%.1f'),
+           ('stress_rate_GPa_s', 'stress rate [GPa/s]', '%.1f'), ('strain_rate_s', 'strain rate [1/s]', '%.2f'),
+           ('xi_window_us', 'window of xi within 5 % [us]', '%s'), ('crack_velocity_m_s', 'crack velocity SG1-SG2 [m/s]', '%.0f'),
+           ('ig_tension_share', 'IG tension share', '%.2f'), ('tg_tension_share', 'TG tension share', '%.2f'),
+           ('cracks', 'micro-cracks', '%d'), ('first_crack_from_centre_mm', 'first crack from centre [mm]', '%.1f'),
+           ('reflected_peak_ratio', 'reflected / incident peak', '%.3f'),
+           ('face_force_peak_kN', 'incident face force peak [kN]', '%.2f'),
+           ('transit_speed_m_s', 'load transit speed across the disc [m/s]', '%.0f'),
+           ('wall_s', 'wall time [s]', '%.0f'), ('dem_s', 'of which DEM [s]', '%.0f')]
+
+
+def fmt(pattern, value):
+    if isinstance(value, str):
+        return value
+    if value is None or value != value:
+        return '-'
+    try:
+        return pattern % value
+    except TypeError:
+        return str(value)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--kolsky')
+    ap.add_argument('--out', default=os.path.join(HERE, 'output'))
+    ap.add_argument('--cases', default=','.join(CASES))
+    ap.add_argument('--threads', type=int, default=0)
+    ap.add_argument('--report-only', action='store_true')
+    args = ap.parse_args()
+    names = [c for c in args.cases.split(',') if c]
+    for n in names:
+        if n not in CASES:
+            sys.exit('run.py: unknown case %r; expected one of %s' % (n, ', '.join(CASES)))
+    kolsky = None if args.report_only else find_kolsky(args.kolsky)
+    rows = []
+    for n in names:
+        folder = os.path.join(args.out, 'runs', n)
+        if not args.report_only:
+            run_case(kolsky, folder, CASES[n][1], args.threads)
+        if os.path.exists(os.path.join(folder, 'summary.json')):
+            rows.append(collect(folder, n, CASES[n][0]))
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, 'reproduction.csv'), 'w') as f:
+        f.write('case,' + ','.join(c[0] for c in COLUMNS) + '\n')
+        for r in rows:
+            f.write(r['case'] + ',' + ','.join(fmt(c[2], r[c[0]]) for c in COLUMNS) + '\n')
+    with open(os.path.join(args.out, 'reproduction.md'), 'w') as f:
+        f.write('| quantity | paper | ' + ' | '.join(r['case'] for r in rows) + ' |\n')
+        f.write('|---|---|' + '---|' * len(rows) + '\n')
+        for key, label, pattern in COLUMNS:
+            f.write('| %s | %s | %s |\n' % (label, PAPER.get(key, ''), ' | '.join(fmt(pattern, r[key]) for r in rows)))
+        f.write('\nCases:\n\n')
+        for r in rows:
+            f.write('- `%s`: %s%s\n' % (r['case'], r['what'], ('; analysis warning: ' + r['warning']) if r['warning'] else ''))
+    print(open(os.path.join(args.out, 'reproduction.md')).read())
+    try:
+        import h5py
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print('run.py: matplotlib or h5py missing, no plot')
+        return 0
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    for r in rows:
+        with h5py.File(os.path.join(args.out, 'runs', r['case'], 'run.h5'), 'r') as h:
+            t = h['/series/three_wave/time'][:]
+            sigma = h['/series/three_wave/tensile_stress'][:]
+        ax.plot(t * 1e6, sigma / 1e6, label=r['case'])
+    ax.plot([PAPER['time_of_peak_us']], [PAPER['peak_MPa']], 'k*', markersize=12, label='paper Test 1 peak')
+    ax.set_xlabel('time from the incident front at the specimen [us]')
+    ax.set_ylabel('tensile stress 2P/(pi D t) [MPa]')
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, 'stress.png'), dpi=120)
+    print('wrote', os.path.join(args.out, 'reproduction.md'), 'and stress.png')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
