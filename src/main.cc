@@ -8,6 +8,9 @@
 #if KOLSKY_HAVE_DEM
 #  include <kolsky/dem/benchmark.h>
 #endif
+#if KOLSKY_HAVE_FEM
+#  include <kolsky/fem/benchmark.h>
+#endif
 
 #include <cstring>
 #include <filesystem>
@@ -32,6 +35,8 @@ namespace
         << "                                                 (SETUP.prm: `kolsky --print-params analyze_shpb`)\n"
         << "  kolsky bench dem [--particles N] [--steps S] [--threads T]\n"
         << "                                                 DEM step speed on a bonded hexagonal lattice\n"
+        << "  kolsky bench fem [--model M] [--order P] [--cells N] [--steps S] [--threads T]\n"
+        << "                                                 FEM bar stiffness: sparse matrix against matrix-free\n"
         << "  kolsky --version | --help\n"
         << "exit codes: 0 done, 2 bad input, 3 run stopped early (results kept), 4 internal error\n"
         << "scenes:\n";
@@ -44,31 +49,46 @@ namespace
     return kolsky::core::exit_input_error;
   }
 
+  /// A positive whole number for `bench MODULE OPTION VALUE`, or false.
+  bool positive_value(const std::string &module, const std::vector<std::string> &args, std::size_t i,
+                      unsigned long &value, int &error)
+  {
+    if (i + 1 >= args.size())
+      {
+        error = usage_error("bench " + module + ": " + args[i] + " needs a value");
+        return false;
+      }
+    try
+      {
+        std::size_t used = 0;
+        value = std::stoul(args[i + 1], &used);
+        if (used != args[i + 1].size() || value == 0)
+          throw std::invalid_argument("");
+      }
+    catch (const std::exception &)
+      {
+        error = usage_error("bench " + module + ": " + args[i] + " '" + args[i + 1] +
+                            "': expected a positive whole number");
+        return false;
+      }
+    return true;
+  }
+
   /// `kolsky bench MODULE [--name value ...]`: prints `name = value unit` lines.
   int bench(const std::vector<std::string> &args)
   {
     if (args.size() < 2)
-      return usage_error("bench takes a module name: dem");
+      return usage_error("bench takes a module name: dem, fem");
+    int error = 0;
 #if KOLSKY_HAVE_DEM
     if (args[1] == "dem")
       {
         kolsky::dem::BenchmarkOptions options;
         for (std::size_t i = 2; i < args.size(); i += 2)
           {
-            if (i + 1 >= args.size())
-              return usage_error("bench dem: " + args[i] + " needs a value");
             unsigned long value = 0;
-            try
-              {
-                std::size_t used = 0;
-                value = std::stoul(args[i + 1], &used);
-                if (used != args[i + 1].size() || value == 0)
-                  throw std::invalid_argument("");
-              }
-            catch (const std::exception &)
-              {
-                return usage_error("bench dem: " + args[i] + " '" + args[i + 1] + "': expected a positive whole number");
-              }
+            if (!positive_value("dem", args, i, value, error))
+              return error;
             if (args[i] == "--particles")
               options.particles = value;
             else if (args[i] == "--steps")
@@ -82,7 +102,46 @@ namespace
         return kolsky::core::exit_ok;
       }
 #endif
-    return usage_error("bench: no benchmark '" + args[1] + "' in this build; expected: dem");
+#if KOLSKY_HAVE_FEM
+    if (args[1] == "fem")
+      {
+        kolsky::fem::BenchmarkOptions options;
+        for (std::size_t i = 2; i < args.size(); i += 2)
+          {
+            if (args[i] == "--model" && i + 1 < args.size())
+              {
+                try
+                  {
+                    options.models = {kolsky::fem::parse_bar_model(args[i + 1])};
+                  }
+                catch (const std::invalid_argument &e)
+                  {
+                    return usage_error(std::string("bench fem: ") + e.what());
+                  }
+                continue;
+              }
+            unsigned long value = 0;
+            if (!positive_value("fem", args, i, value, error))
+              return error;
+            if (args[i] == "--order" && value <= 4)
+              options.orders = {unsigned(value)};
+            else if (args[i] == "--order")
+              return usage_error("bench fem: --order " + args[i + 1] + ": the element order is 1..4");
+            else if (args[i] == "--cells")
+              options.cells = unsigned(value);
+            else if (args[i] == "--steps")
+              options.steps = unsigned(value);
+            else if (args[i] == "--threads")
+              options.threads = unsigned(value);
+            else
+              return usage_error("bench fem: unknown option '" + args[i] +
+                                 "'; expected --model, --order, --cells, --steps or --threads");
+          }
+        kolsky::fem::run_benchmark(options, std::cout);
+        return kolsky::core::exit_ok;
+      }
+#endif
+    return usage_error("bench: no benchmark '" + args[1] + "' in this build; expected: dem, fem");
   }
 
   int export_csv(const std::vector<std::string> &args)

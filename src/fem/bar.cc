@@ -1,5 +1,6 @@
 #include <kolsky/core/input_error.h>
 #include <kolsky/fem/bar.h>
+#include <kolsky/fem/cell_stiffness.h>
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_handler.h>
@@ -61,10 +62,41 @@ namespace kolsky::fem
   {
     return m == BarModel::fem1d ? "fem1d" : m == BarModel::fem2d ? "fem2d" : "axisymmetric";
   }
+  StiffnessOperator parse_stiffness_operator(const std::string &name)
+  {
+    if (name == "auto")
+      return StiffnessOperator::automatic;
+    if (name == "sparse matrix")
+      return StiffnessOperator::sparse_matrix;
+    if (name == "matrix-free")
+      return StiffnessOperator::matrix_free;
+    throw std::invalid_argument("unknown stiffness operator '" + name +
+                                "' (auto, sparse matrix, matrix-free)");
+  }
   std::string to_string(CrossSection c) { return c == CrossSection::strip ? "strip" : "round"; }
   std::string to_string(EndCondition e)
   {
     return e == EndCondition::free ? "free" : e == EndCondition::fixed ? "fixed" : "dashpot";
+  }
+  std::string to_string(StiffnessOperator o)
+  {
+    return o == StiffnessOperator::automatic       ? "auto"
+           : o == StiffnessOperator::sparse_matrix ? "sparse matrix"
+                                                   : "matrix-free";
+  }
+
+  // `kolsky bench fem` (400 cells along a 1.5 m bar, 8 across in 2D; table
+  // in examples/bar-convergence/README.md) measured the cell loop faster for
+  // every model and order but one: 1.6-2.2x for fem1d p = 2..4, 1.9-3.7x
+  // for the 2D models, the same ranking at 100 cells and with two threads.
+  // Its element matrices stay in cache while the sparse product streams a
+  // value and a column index for each of its entries. fem1d p = 1 is a tie
+  // (1.0-1.4x): the tridiagonal matrix is hardly more work than the loop,
+  // and there the cell loop's better round-off under a rigid axial shift
+  // (CellStiffness) decides. So no model or order picks the sparse matrix.
+  StiffnessOperator preferred_stiffness_operator(BarModel, unsigned)
+  {
+    return StiffnessOperator::matrix_free;
   }
 
   // ------------------------------------------------------- implementation data
@@ -101,8 +133,19 @@ namespace kolsky::fem
 
     virtual Stencil locate(double x, double lateral) const = 0;
 
-    dealii::SparsityPattern sparsity;
+    /// dst = K src with the operator in use.
+    void apply_stiffness(const Vector<double> &src, Vector<double> &dst) const
+    {
+      if (stiffness_operator == StiffnessOperator::matrix_free)
+        cell_K.vmult(dst, src);
+      else
+        K.vmult(dst, src);
+    }
+
+    StiffnessOperator stiffness_operator = StiffnessOperator::sparse_matrix;
+    dealii::SparsityPattern sparsity; // sparse_matrix only
     dealii::SparseMatrix<double> K;
+    CellStiffness cell_K; // matrix_free only
     Vector<double> u, v, a, f, ku, mass;
     std::vector<bool> constrained;
     std::vector<std::array<double, 2>> points;
@@ -214,7 +257,7 @@ namespace kolsky::fem
     {
       for (unsigned i = 0; i < n; ++i)
         tmp[i] = s[i] * q[i];
-      K.vmult(w, tmp);
+      apply_stiffness(tmp, w);
       for (unsigned i = 0; i < n; ++i)
         w[i] *= s[i];
       const double al = q * w;
@@ -268,6 +311,9 @@ namespace kolsky::fem
     template <int dim>
     BarImpl<dim>::BarImpl(const BarSettings &s) : settings_(s)
     {
+      stiffness_operator = s.stiffness_operator == StiffnessOperator::automatic
+                             ? preferred_stiffness_operator(s.model, s.degree)
+                             : s.stiffness_operator;
       const double E = s.youngs_modulus, rho = s.density, nu = s.poisson_ratio;
       const double d = s.diameter;
       if (s.model == BarModel::axisymmetric)
@@ -342,10 +388,21 @@ namespace kolsky::fem
       const double E = s.youngs_modulus, rho = s.density, nu = s.poisson_ratio;
       const bool axi = s.model == BarModel::axisymmetric;
 
-      DynamicSparsityPattern dsp(n, n);
-      DoFTools::make_sparsity_pattern(dof_handler_, dsp);
-      sparsity.copy_from(dsp);
-      K.reinit(sparsity);
+      const bool matrix_free = stiffness_operator == StiffnessOperator::matrix_free;
+      if (matrix_free)
+      {
+        std::vector<bool> axial(fe_->n_dofs_per_cell());
+        for (unsigned i = 0; i < axial.size(); ++i)
+          axial[i] = fe_->system_to_component_index(i).first == 0;
+        cell_K.reinit(n, axial);
+      }
+      else
+      {
+        DynamicSparsityPattern dsp(n, n);
+        DoFTools::make_sparsity_pattern(dof_handler_, dsp);
+        sparsity.copy_from(dsp);
+        K.reinit(sparsity);
+      }
       u.reinit(n);
       v.reinit(n);
       a.reinit(n);
@@ -403,6 +460,9 @@ namespace kolsky::fem
       std::vector<unsigned> comp(nd);
       for (unsigned i = 0; i < nd; ++i)
         comp[i] = fe_->system_to_component_index(i).first;
+      // matrix-free: the element matrix of each row of cells (see CellStiffness)
+      std::map<long, unsigned> row_matrix;
+      std::vector<unsigned> cell_dofs(nd);
 
       total_mass = 0.0;
       for (const auto &cell : dof_handler_.active_cell_iterators())
@@ -459,9 +519,19 @@ namespace kolsky::fem
             }
           }
         }
-        for (unsigned i = 0; i < nd; ++i)
-          for (unsigned j = 0; j < nd; ++j)
-            K.add(dofs[i], dofs[j], ke(i, j));
+        if (matrix_free)
+        {
+          const long row = axi ? std::lround(cell->center()[dim - 1] / h[1] - 0.5) : 0;
+          auto it = row_matrix.find(row);
+          if (it == row_matrix.end())
+            it = row_matrix.emplace(row, cell_K.add_element_matrix(ke)).first;
+          std::copy(dofs.begin(), dofs.end(), cell_dofs.begin());
+          cell_K.add_cell(cell_dofs, it->second);
+        }
+        else
+          for (unsigned i = 0; i < nd; ++i)
+            for (unsigned j = 0; j < nd; ++j)
+              K.add(dofs[i], dofs[j], ke(i, j));
 
         // Diagonal mass: Gauss-Lobatto nodal quadrature, where the diagonal of
         // the consistent matrix is the lumped mass itself; on the axis (r = 0
@@ -504,9 +574,12 @@ namespace kolsky::fem
               std::abs(points[i][0] - (e == 0 ? 0.0 : s.length)) < tol)
             constrained[i] = true;
       }
-      for (auto it = K.begin(); it != K.end(); ++it)
-        if (constrained[it->row()] || constrained[it->column()])
-          it->value() = 0.0;
+      if (matrix_free)
+        cell_K.set_constrained(constrained);
+      else
+        for (auto it = K.begin(); it != K.end(); ++it)
+          if (constrained[it->row()] || constrained[it->column()])
+            it->value() = 0.0;
     }
 
     template <int dim>
@@ -671,6 +744,7 @@ namespace kolsky::fem
   double Bar::total_mass() const { return impl_->total_mass; }
   unsigned Bar::n_dofs() const { return impl_->u.size(); }
   unsigned Bar::n_cells() const { return impl_->n_cells; }
+  StiffnessOperator Bar::stiffness_operator() const { return impl_->stiffness_operator; }
   std::array<double, 2> Bar::cell_size() const { return impl_->h; }
 
   double Bar::largest_eigenvalue() const { return impl_->largest_eigenvalue(); }
@@ -820,7 +894,7 @@ namespace kolsky::fem
   void Bar::compute_forces(double t)
   {
     BarImplBase &m = *impl_;
-    m.K.vmult(m.ku, m.u);
+    m.apply_stiffness(m.u, m.ku);
     m.f.equ(-1.0, m.ku);
     for (unsigned e = 0; e < 2; ++e)
     {
@@ -999,7 +1073,7 @@ namespace kolsky::fem
     const BarImplBase &m = *impl_;
     BarEnergy e;
     Vector<double> ku(m.u.size());
-    m.K.vmult(ku, m.u);
+    m.apply_stiffness(m.u, ku);
     e.strain = 0.5 * (m.u * ku);
     for (unsigned i = 0; i < m.u.size(); ++i)
       e.kinetic += 0.5 * m.mass[i] * m.v[i] * m.v[i];
@@ -1011,7 +1085,7 @@ namespace kolsky::fem
   {
     const BarImplBase &m = *impl_;
     Vector<double> ku(m.u.size());
-    m.K.vmult(ku, m.u);
+    m.apply_stiffness(m.u, ku);
     double s = 0.5 * (m.u * ku), c = 0.0;
     for (unsigned i = 0; i < m.u.size(); ++i)
     {
@@ -1027,7 +1101,7 @@ namespace kolsky::fem
   const dealii::Vector<double> &Bar::lumped_mass() const { return impl_->mass; }
   void Bar::apply_stiffness(const Vector<double> &src, Vector<double> &dst) const
   {
-    impl_->K.vmult(dst, src);
+    impl_->apply_stiffness(src, dst);
   }
   std::array<double, 2> Bar::dof_point(unsigned i) const { return impl_->points.at(i); }
   unsigned Bar::dof_component(unsigned i) const { return impl_->component.at(i); }

@@ -53,6 +53,11 @@ namespace kolsky::fem
                 "mode) or c = c_P (Lysmer-Kuhlemeyer body-wave value); the tangential one uses c_S.");
     prm.declare("Safety factor", number(d.safety_factor), Double(0, 1),
                 "dt_stable = safety x 2/sqrt(lambda_max(M^-1 K)).");
+    // `auto` follows preferred_stiffness_operator(), the choice `kolsky bench fem` measured.
+    prm.declare("Stiffness operator", to_string(d.stiffness_operator), Selection("auto|sparse matrix|matrix-free"),
+                "How K u is computed: sparse matrix (assembled once), matrix-free (cell by cell from the element "
+                "matrices, no global matrix) or auto, the faster of the two for the model and order as measured "
+                "by `kolsky bench fem` (examples/bar-convergence/README.md). Both give the same product to round-off.");
   }
 
   BarSettings BarInput::parse(const core::ParameterSet &prm, const std::string &subsection, const std::string &name,
@@ -84,6 +89,7 @@ namespace kolsky::fem
       }
     bar.dashpot_uses_p_wave_speed = prm.get("Dashpot normal speed") == "p-wave";
     bar.safety_factor = prm.get_positive("Safety factor");
+    bar.stiffness_operator = parse_stiffness_operator(prm.get("Stiffness operator"));
     return bar;
   }
 

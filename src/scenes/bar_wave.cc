@@ -254,6 +254,7 @@ namespace kolsky::scenes
         context.summary.set("bar.element_order", int(bar_.degree));
         context.summary.set("bar.element_size_m", bar.cell_size()[0]);
         context.summary.set("bar.cells", int(bar.n_cells()));
+        context.summary.set("bar.stiffness_operator", fem::to_string(bar.stiffness_operator()));
         context.summary.set("bar.far_end", fem::to_string(bar_.end_condition[1]));
         context.summary.set("bar.c0_m_per_s", c0);
         context.summary.set("pulse", striker ? "striker " + std::to_string(striker_length_) + " m at " +

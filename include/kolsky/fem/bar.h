@@ -33,12 +33,27 @@ namespace kolsky::fem
     dashpot ///< non-reflecting: impedance-matched dashpots (see BarSettings)
   };
 
+  /// How K u is computed: from the sparse matrix assembled once, or cell by
+  /// cell from the element matrices (CellStiffness); `automatic` takes the one
+  /// preferred_stiffness_operator() names.
+  enum class StiffnessOperator
+  {
+    automatic,
+    sparse_matrix,
+    matrix_free
+  };
+
   BarModel parse_bar_model(const std::string &name);       ///< "fem1d", "fem2d", "axisymmetric"
   CrossSection parse_cross_section(const std::string &name); ///< "strip", "round"
   EndCondition parse_end_condition(const std::string &name); ///< "free", "fixed", "dashpot"
+  /// "auto", "sparse matrix", "matrix-free"
+  StiffnessOperator parse_stiffness_operator(const std::string &name);
   std::string to_string(BarModel m);
   std::string to_string(CrossSection c);
   std::string to_string(EndCondition e);
+  std::string to_string(StiffnessOperator o);
+  /// The operator `kolsky bench fem` measured faster for the model and order.
+  StiffnessOperator preferred_stiffness_operator(BarModel model, unsigned degree);
 
   struct BarSettings
   {
@@ -64,6 +79,7 @@ namespace kolsky::fem
     double safety_factor = 0.9; ///< dt_stable = safety × 2 / sqrt(λmax(M⁻¹K))
     /// The loaded end becomes a dashpot when its pulse is over (SPEC 3.1).
     bool loaded_end_absorbs_after_pulse = true;
+    StiffnessOperator stiffness_operator = StiffnessOperator::automatic;
   };
 
   /// Energies of a bar, J. The balance strain + kinetic + dashpot_absorbed =
@@ -84,8 +100,8 @@ namespace kolsky::fem
   /// u_r = 0 on the axis), FE_Q of order p on Gauss-Lobatto points, diagonal
   /// mass (Gauss-Lobatto nodal quadrature; HRZ-scaled diagonal in the
   /// axisymmetric cells touching the axis, where r = 0 would give the nodes no
-  /// mass), stiffness assembled once with Gauss quadrature into a sparse
-  /// matrix.
+  /// mass), stiffness integrated once with Gauss quadrature into a sparse
+  /// matrix or into the element matrices of a matrix-free CellStiffness.
   ///
   /// Time stepping is velocity Verlet, split so that a coupling can interleave
   /// its own steps (SPEC 3.3):
@@ -123,6 +139,8 @@ namespace kolsky::fem
 
     unsigned n_dofs() const;
     unsigned n_cells() const;
+    /// The operator in use: sparse_matrix or matrix_free, never automatic.
+    StiffnessOperator stiffness_operator() const;
     /// Element edge lengths actually used, m (axial, lateral).
     std::array<double, 2> cell_size() const;
 

@@ -7,3 +7,6 @@ kolsky_unit_test(NAME test_fem_dispersion
 kolsky_unit_test(NAME test_fem_pulse
   SOURCES pulse_test.cc
   DEPENDS kolsky_fem)
+kolsky_unit_test(NAME test_fem_stiffness_operator
+  SOURCES stiffness_operator_test.cc
+  DEPENDS kolsky_fem)
