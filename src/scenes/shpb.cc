@@ -787,7 +787,15 @@ namespace kolsky::scenes
             for (std::size_t i = 0; i < sg_time.size(); ++i)
               if (sg_strain[g][i] > gauges_.rupture_strain)
                 {
+                  // Linear between the samples either side of the crossing:
+                  // a sample time alone would quantise the crack velocity to
+                  // distance / (k x DEM sample interval).
                   rupture[g] = sg_time[i];
+                  if (i > 0)
+                    {
+                      const double s0 = sg_strain[g][i - 1], s1 = sg_strain[g][i];
+                      rupture[g] = sg_time[i - 1] + (gauges_.rupture_strain - s0) / (s1 - s0) * (sg_time[i] - sg_time[i - 1]);
+                    }
                   break;
                 }
           for (std::size_t g = 0; g < rupture.size(); ++g)
