@@ -192,4 +192,17 @@ namespace kolsky::analysis
     std::tie(r.xi_window_start, r.xi_window_end) = longest_window(r.time, r.xi, mask, setup.equilibrium_tolerance);
     return r;
   }
+
+  double first_crossing(const std::vector<double> &time, const std::vector<double> &signal, double level)
+  {
+    for (std::size_t i = 0; i < signal.size() && i < time.size(); ++i)
+      if (signal[i] > level)
+        {
+          if (i == 0)
+            return time[0];
+          const double s0 = signal[i - 1], s1 = signal[i];
+          return time[i - 1] + (level - s0) / (s1 - s0) * (time[i] - time[i - 1]);
+        }
+    return std::nan("");
+  }
 } // namespace kolsky::analysis

@@ -782,22 +782,9 @@ namespace kolsky::scenes
           ctx.results.write_vector("/dem/fragments/passing_fraction", frag.passing_fraction, "1");
 
           // Specimen gauges: rupture times and the crack velocity SG1 -> SG2.
-          std::vector<double> rupture(specimen_gauges.size(), std::nan(""));
+          std::vector<double> rupture(specimen_gauges.size());
           for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
-            for (std::size_t i = 0; i < sg_time.size(); ++i)
-              if (sg_strain[g][i] > gauges_.rupture_strain)
-                {
-                  // Linear between the samples either side of the crossing:
-                  // a sample time alone would quantise the crack velocity to
-                  // distance / (k x DEM sample interval).
-                  rupture[g] = sg_time[i];
-                  if (i > 0)
-                    {
-                      const double s0 = sg_strain[g][i - 1], s1 = sg_strain[g][i];
-                      rupture[g] = sg_time[i - 1] + (gauges_.rupture_strain - s0) / (s1 - s0) * (sg_time[i] - sg_time[i - 1]);
-                    }
-                  break;
-                }
+            rupture[g] = analysis::first_crossing(sg_time, sg_strain[g], gauges_.rupture_strain);
           for (std::size_t g = 0; g < rupture.size(); ++g)
             S.set("specimen_gauges.SG" + std::to_string(g + 1) + ".rupture_time_s", rupture[g]);
           if (rupture.size() >= 2)

@@ -89,6 +89,11 @@ namespace kolsky::analysis
   std::pair<double, double> longest_window(const std::vector<double> &time, const std::vector<double> &values,
                                            const std::vector<bool> &mask, double limit);
 
+  /// The first time a sampled signal exceeds level, linear between the two
+  /// samples either side of the crossing (a sample time alone would quantise
+  /// it to the sampling interval); NaN when it never does.
+  double first_crossing(const std::vector<double> &time, const std::vector<double> &signal, double level);
+
   /// Bridge output voltage to strain for a Wheatstone bridge with N active
   /// arms (1 quarter, 2 half, 4 full), gauge factor GF, excitation V_ex and
   /// amplifier gain G: eps = 4 V / (N GF V_ex G), the small-strain form lab

@@ -138,3 +138,12 @@ TEST(ThreeWave, AnalysesOnlyWhileTheSpecimenIsPresentAndFlagsARisingEnd)
   whole.build();
   EXPECT_EQ(analyse_three_waves(whole.record, whole.setup).warning.find("still rises"), std::string::npos);
 }
+
+TEST(ThreeWave, FirstCrossingInterpolatesBetweenSamples)
+{
+  // s = 2 t sampled every 1 s crosses 3 at t = 1.5 exactly (a linear signal).
+  const std::vector<double> t = {0, 1, 2, 3}, s = {0, 2, 4, 6};
+  EXPECT_DOUBLE_EQ(first_crossing(t, s, 3.0), 1.5);
+  EXPECT_DOUBLE_EQ(first_crossing(t, s, -1.0), 0.0); // above the level from the start
+  EXPECT_TRUE(std::isnan(first_crossing(t, s, 6.0))); // reaches it, never exceeds it
+}
