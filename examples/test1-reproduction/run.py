@@ -31,7 +31,8 @@ CASES = {
 
 PAPER = {'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'strain_rate_s': 9.0,
          'xi_window_us': '50-106', 'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
-         'tg_tension_share': '0.25 static, 0.46 at 12.5 /s'}
+         'tg_tension_share': '0.25 static, 0.46 at 12.5 /s',
+         'splitting_start_x_mm': 'near 0 ("initiated from the middle part")'}
 
 
 def find_kolsky(given):
@@ -89,6 +90,11 @@ def collect(folder, name, what):
         'tg_tension_share': cracks.get('tg_tension_share', float('nan')),
         'cracks': cracks.get('total', 0),
         'first_crack_from_centre_mm': cracks.get('first_distance_from_centre_m', float('nan')) * 1e3,
+        'contact_zone_cracks': cracks.get('contact_zone_count', 0),
+        'central_tension_cracks': cracks.get('central_tension_count', 0),
+        'splitting_start_x_mm': cracks.get('splitting_initiation_x_m', float('nan')) * 1e3,
+        'splitting_early_abs_x_mm': cracks.get('splitting_early_median_abs_x_m', float('nan')) * 1e3,
+        'axial_band_concentration': cracks.get('axial_band_concentration', float('nan')),
         'reflected_peak_ratio': s['three_wave']['reflected_peak_ratio'],
         'face_force_peak_kN': f_in_max / 1e3,
         'transit_speed_m_s': diameter / transit if transit == transit and transit > 0 else float('nan'),
@@ -103,6 +109,11 @@ COLUMNS = [('peak_MPa', 'peak sigma [MPa]', '%.2f'), ('time_of_peak_us', 'time o
            ('xi_window_us', 'window of xi within 5 % [us]', '%s'), ('crack_velocity_m_s', 'crack velocity SG1-SG2 [m/s]', '%.0f'),
            ('ig_tension_share', 'IG tension share', '%.2f'), ('tg_tension_share', 'TG tension share', '%.2f'),
            ('cracks', 'micro-cracks', '%d'), ('first_crack_from_centre_mm', 'first crack from centre [mm]', '%.1f'),
+           ('contact_zone_cracks', 'cracks in the contact zones (within D/10 of a face)', '%d'),
+           ('central_tension_cracks', 'tensile cracks within R/2 of the centre', '%d'),
+           ('splitting_start_x_mm', 'splitting crack starts at x [mm] (first tensile crack outside the zones)', '%.1f'),
+           ('splitting_early_abs_x_mm', 'median abs(x) of its first tenth [mm]', '%.1f'),
+           ('axial_band_concentration', 'tensile cracks in abs(y) < D/10 over its area share', '%.2f'),
            ('reflected_peak_ratio', 'reflected / incident peak', '%.3f'),
            ('face_force_peak_kN', 'incident face force peak [kN]', '%.2f'),
            ('transit_speed_m_s', 'load transit speed across the disc [m/s]', '%.0f'),

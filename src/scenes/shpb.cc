@@ -1,5 +1,6 @@
 // The split Hopkinson pressure bar with a grain-based DEM disc: the
 // project's main scene (SPEC 3.3, 4 and 5).
+#include <kolsky/analysis/crack_pattern.h>
 #include <kolsky/analysis/fits.h>
 #include <kolsky/analysis/fragments.h>
 #include <kolsky/analysis/three_wave_io.h>
@@ -163,6 +164,16 @@ namespace kolsky::scenes
           prm.declare("DEM sample interval", "1e-6", Double(0),
                       "Interval of the DEM time series (energies, cracks, interface forces), s.");
         }
+        {
+          auto s = prm.subsection("Crack pattern");
+          prm.declare("Contact zone depth", "0.1", Double(0, 0.45),
+                      "Depth of the zone under each loaded face, as a fraction of D, whose cracks count as contact "
+                      "crushing: the splitting measures (initiation, early median |x|, axial band share) leave them "
+                      "out.");
+          prm.declare("Axial band half-width", "0.1", Double(0, 0.5),
+                      "Half-width of the band |y| < h D along the loading axis in which a splitting crack's tensile "
+                      "cracks gather; its share is set beside the band's share of the area.");
+        }
         analysis::ThreeWaveParameters::declare(prm);
       }
 
@@ -216,6 +227,11 @@ namespace kolsky::scenes
           std::sort(snapshots_.begin(), snapshots_.end());
           dem_interval_ = prm.get_positive("DEM sample interval");
         }
+        {
+          auto s = prm.subsection("Crack pattern");
+          contact_zone_depth_ = prm.get_double("Contact zone depth");
+          axial_band_half_width_ = prm.get_positive("Axial band half-width");
+        }
         analysis::ThreeWaveParameters::parse(prm, setup_);
         if (pulse_.striker())
           {
@@ -243,6 +259,7 @@ namespace kolsky::scenes
       double dt_requested_ = 0, wake_margin_ = 10e-6, specimen_time_ = 160e-6, energy_limit_ = 0.05;
       GaugeSettings gauges_;
       double sample_interval_ = 0.1e-6, dem_interval_ = 1e-6;
+      double contact_zone_depth_ = 0.1, axial_band_half_width_ = 0.1; // fractions of D
       std::vector<double> snapshots_;
       analysis::ThreeWaveSetup setup_;
     };
@@ -380,6 +397,8 @@ namespace kolsky::scenes
       std::size_t wall_in = 0, wall_out = 0;
       std::vector<dem::StrainGauge> specimen_gauges;
       double diameter = 0;
+      dem::Vec2 disc_centre{0.0, 0.0};
+      double face_half_distance = 0; // the loaded faces sit at x = centre +- this
       if (with_specimen)
         {
           const auto &p = model->particles();
@@ -391,7 +410,10 @@ namespace kolsky::scenes
               y_min = std::min(y_min, p.y[i] - p.radius[i]);
               y_max = std::max(y_max, p.y[i] + p.radius[i]);
             }
-          diameter = x_max - x_min;
+          // A flattened disc is D across its flats' normal, less between them.
+          diameter = flattening_ > 0 ? y_max - y_min : x_max - x_min;
+          disc_centre = {0.5 * (x_min + x_max), 0.5 * (y_min + y_max)};
+          face_half_distance = 0.5 * (x_max - x_min);
           auto face = [&](double x, double d, const std::string &name) {
             dem::WallSpec w;
             w.a = {x, -0.5 * d};
@@ -763,6 +785,32 @@ namespace kolsky::scenes
                 if (!c.shear)
                   sum_y2 += c.y * c.y, n_t += 1;
               S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);
+
+              // Splitting against crushing: the contact zones apart.
+              std::vector<analysis::CrackPoint> points;
+              for (const auto &c : cracks)
+                points.push_back({c.time + t_wake - t_arrival, c.x - disc_centre.x, c.y - disc_centre.y, c.shear});
+              const analysis::SplittingGeometry geometry{0.5 * diameter, std::min(face_half_distance, 0.5 * diameter),
+                                                         contact_zone_depth_ * diameter,
+                                                         axial_band_half_width_ * diameter};
+              const auto split = analysis::measure_splitting(points, geometry);
+              S.set("cracks.contact_zone_depth_m", geometry.contact_depth);
+              S.set("cracks.contact_zone_count", split.contact_zone_count);
+              S.set("cracks.central_tension_count", split.central_tension_count);
+              S.set("cracks.axial_band_half_width_m", geometry.band_half_width);
+              S.set("cracks.axial_band_area_share", split.axial_band_area_share);
+              if (split.initiation_found) // tensile cracks outside the contact zones
+                {
+                  S.set("cracks.axial_band_tension_share", split.axial_band_tension_share);
+                  S.set("cracks.axial_band_concentration",
+                        split.axial_band_tension_share / split.axial_band_area_share);
+                  S.set("cracks.splitting_initiation_time_s", split.initiation_time);
+                  S.set("cracks.splitting_initiation_x_m", split.initiation_x);
+                  S.set("cracks.splitting_initiation_distance_from_centre_m",
+                        std::hypot(split.initiation_x, split.initiation_y));
+                  S.set("cracks.splitting_early_median_abs_x_m", split.early_median_abs_x);
+                  S.set("cracks.splitting_early_count", split.early_count);
+                }
             }
           // Fragments at the end.
           const auto &p = model->particles();

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace kolsky::analysis
+{
+  /// One broken bond, as the crack-pattern measures need it: when, where
+  /// (disc centre at the origin, loading axis along x) and in which mode.
+  struct CrackPoint
+  {
+    double time; // s
+    double x, y; // m
+    bool shear;  // else tension
+  };
+
+  /// Where a diametrally loaded disc cracks. A line-loaded disc is crushed
+  /// under its loading points whatever else it does, so the measures of axial
+  /// splitting leave out the contact zones: the parts of the disc within
+  /// `contact_depth` of a loaded face.
+  struct SplittingGeometry
+  {
+    double radius;          ///< disc radius R, m
+    double face_x;          ///< the loaded faces sit at x = +-face_x (R, or R cos(alpha) when flattened), m
+    double contact_depth;   ///< depth of each contact zone measured from its face, m
+    double band_half_width; ///< the axial band is |y| < band_half_width, m
+  };
+
+  struct SplittingPattern
+  {
+    std::size_t tension_count = 0;         ///< tensile cracks
+    std::size_t contact_zone_count = 0;    ///< cracks (any mode) inside the contact zones
+    std::size_t central_tension_count = 0; ///< tensile cracks within R/2 of the centre
+    /// Share of the tensile cracks outside the contact zones that lie in the
+    /// axial band, and the band's share of the disc area between the zones:
+    /// the share a pattern with no preference for the axis would give.
+    double axial_band_tension_share = 0, axial_band_area_share = 0;
+    /// The splitting crack's start: the earliest tensile crack outside the
+    /// contact zones (found = false when there is none).
+    bool initiation_found = false;
+    double initiation_time = 0, initiation_x = 0, initiation_y = 0;
+    /// Median |x| of the earliest tenth (at least five) of the tensile cracks
+    /// outside the contact zones: near 0 when splitting starts at the centre,
+    /// near face_x - contact_depth when it grows in from a contact zone.
+    double early_median_abs_x = 0;
+    std::size_t early_count = 0;
+  };
+
+  SplittingPattern measure_splitting(const std::vector<CrackPoint> &cracks, const SplittingGeometry &geometry);
+
+  /// Area of the part of a disc of radius R with |y| < h and |x| < a (R, h, a
+  /// in m; result in m^2).
+  double disc_strip_area(double radius, double half_width, double half_length);
+} // namespace kolsky::analysis

@@ -1,0 +1,91 @@
+#include <kolsky/analysis/crack_pattern.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+using namespace kolsky::analysis;
+
+TEST(CrackPattern, StripAreaMatchesTheClosedForms)
+{
+  const double R = 0.025;
+  EXPECT_NEAR(disc_strip_area(R, R, R), M_PI * R * R, 1e-9 * R * R);
+  for (double h : {0.1 * R, 0.37 * R, 0.9 * R})
+    {
+      // |y| < h: 2 (h sqrt(R^2 - h^2) + R^2 asin(h / R)).
+      const double exact = 2 * (h * std::sqrt(R * R - h * h) + R * R * std::asin(h / R));
+      EXPECT_NEAR(disc_strip_area(R, h, R), exact, 1e-8 * R * R);
+    }
+  // |x| < a cuts two circular segments of area R^2 acos(a/R) - a sqrt(R^2 - a^2).
+  const double a = 0.8 * R;
+  const double segment = R * R * std::acos(a / R) - a * std::sqrt(R * R - a * a);
+  EXPECT_NEAR(disc_strip_area(R, R, a), M_PI * R * R - 2 * segment, 1e-8 * R * R);
+}
+
+TEST(CrackPattern, UniformCracksShowNoPreference)
+{
+  // Cracks scattered uniformly over the disc: every share must equal the
+  // corresponding area share, within binomial noise.
+  const double R = 0.01;
+  const SplittingGeometry g{R, R, 0.2 * R, 0.2 * R};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-R, R);
+  std::vector<CrackPoint> cracks;
+  while (cracks.size() < 200000)
+    {
+      const double x = u(rng), y = u(rng);
+      if (x * x + y * y < R * R)
+        cracks.push_back({double(cracks.size()), x, y, false});
+    }
+  const auto p = measure_splitting(cracks, g);
+  const double n = double(cracks.size());
+  const auto within = [n](double observed, double expected) {
+    return std::abs(observed - expected) < 4 * std::sqrt(expected * (1 - expected) / n);
+  };
+  EXPECT_TRUE(within(p.central_tension_count / n, 0.25)); // r < R/2 holds a quarter of the area
+  const double segment = R * R * std::acos(0.8) - 0.8 * R * std::sqrt(R * R - 0.64 * R * R);
+  EXPECT_TRUE(within(p.contact_zone_count / n, 2 * segment / (M_PI * R * R)));
+  const double outside = n - p.contact_zone_count;
+  EXPECT_TRUE(std::abs(p.axial_band_tension_share - p.axial_band_area_share) <
+              4 * std::sqrt(p.axial_band_area_share * (1 - p.axial_band_area_share) / outside));
+  EXPECT_GT(p.axial_band_area_share, 0.2);
+  EXPECT_LT(p.axial_band_area_share, 0.35);
+}
+
+TEST(CrackPattern, InitiationSkipsContactZonesAndShear)
+{
+  const double R = 0.01;
+  const SplittingGeometry g{R, R, 0.1 * 2 * R, 0.2 * R};
+  std::vector<CrackPoint> cracks{
+    {1e-6, -0.0097, 0.0001, false},  // crushing under the incident face
+    {2e-6, 0.0095, -0.0002, false},  // and under the transmitted face
+    {3e-6, 0.0010, 0.0040, true},    // shear: not part of the splitting crack
+    {9e-6, -0.0005, 0.0002, false},  // later than the next one
+    {4e-6, 0.0030, -0.0001, false},  // the splitting crack starts here
+    {5e-6, 0.0020, 0.0001, false},   {6e-6, 0.0010, 0.0000, false},
+    {7e-6, -0.0010, 0.0003, false},  {8e-6, -0.0040, 0.0032, false},
+  };
+  const auto p = measure_splitting(cracks, g);
+  EXPECT_EQ(p.contact_zone_count, 2u);
+  EXPECT_EQ(p.tension_count, 8u);
+  ASSERT_TRUE(p.initiation_found);
+  EXPECT_DOUBLE_EQ(p.initiation_time, 4e-6);
+  EXPECT_DOUBLE_EQ(p.initiation_x, 0.0030);
+  EXPECT_EQ(p.early_count, 5u);                  // at least five
+  EXPECT_DOUBLE_EQ(p.early_median_abs_x, 0.002); // |x| of 4..8 us: 3, 2, 1, 1, 4 mm
+  EXPECT_DOUBLE_EQ(p.axial_band_tension_share, 5.0 / 6.0); // y = 3.2 mm is outside |y| < 2 mm
+  EXPECT_EQ(p.central_tension_count, 5u);                  // r < 5 mm: all six outside the zones but (-4, 3.2)
+
+  const auto none = measure_splitting({{1e-6, -0.0097, 0, false}}, g);
+  EXPECT_FALSE(none.initiation_found);
+  EXPECT_EQ(none.contact_zone_count, 1u);
+}
+
+TEST(CrackPattern, RejectsImpossibleGeometry)
+{
+  EXPECT_THROW(measure_splitting({}, {0.01, 0.011, 0.001, 0.001}), std::invalid_argument); // face outside the disc
+  EXPECT_THROW(measure_splitting({}, {0.01, 0.01, 0.01, 0.001}), std::invalid_argument);   // zones meet
+  EXPECT_THROW(measure_splitting({}, {0.01, 0.01, 0.001, 0}), std::invalid_argument);
+}
