@@ -25,6 +25,8 @@ STIFF_IG = ['Intergranular/Linear modulus=30e9', 'Intergranular/Bond modulus=30e
 CASES = {
     'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), 150 MPa smooth ramp', []),
     'table3-40MPa': ('Table 3, incident amplitude 40 MPa', ['Pulse/Amplitude=40e6']),
+    'ig5': ('IG moduli 5 GPa: the unbreakable disc\'s E is then the granite\'s 42.3 GPa (examples/disc-elasticity)',
+            ['Intergranular/Linear modulus=5e9', 'Intergranular/Bond modulus=5e9']),
     'ig30': ('IG bond and linear moduli 30 GPa instead of 0.2 GPa', STIFF_IG),
     'ig30-flat20': ('IG moduli 30 GPa and a flattened disc, 2 alpha = 20 deg', STIFF_IG + ['Specimen source/Flattening angle=20']),
 }

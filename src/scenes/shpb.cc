@@ -1,6 +1,7 @@
 // The split Hopkinson pressure bar with a grain-based DEM disc: the
 // project's main scene (SPEC 3.3, 4 and 5).
 #include <kolsky/analysis/crack_pattern.h>
+#include <kolsky/analysis/disc_elasticity.h>
 #include <kolsky/analysis/fits.h>
 #include <kolsky/analysis/fragments.h>
 #include <kolsky/analysis/three_wave_io.h>
@@ -512,10 +513,12 @@ namespace kolsky::scenes
           std::vector<io::TimeSeries::Column> sg{{"time_from_arrival", "s"}};
           for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
             sg.push_back({"SG" + std::to_string(g + 1) + "_eps_yy", "1"});
+          for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+            sg.push_back({"SG" + std::to_string(g + 1) + "_eps_xx", "1"});
           sg_series = &ctx.results.create_series("specimen_gauges", sg);
         }
 
-      std::vector<std::vector<double>> sg_strain(specimen_gauges.size());
+      std::vector<std::vector<double>> sg_strain(specimen_gauges.size()), sg_strain_xx(specimen_gauges.size());
       std::vector<double> sg_time, direct_time, direct_force_in, direct_force_out;
       std::size_t crack_counts[4] = {0, 0, 0, 0};
       std::size_t cracks_seen = 0;
@@ -541,9 +544,13 @@ namespace kolsky::scenes
         std::vector<double> row{t - t_arrival};
         for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
           {
-            sg_strain[g].push_back(specimen_gauges[g].strain(*model)[1]);
-            row.push_back(sg_strain[g].back());
+            const auto eps = specimen_gauges[g].strain(*model);
+            sg_strain[g].push_back(eps[1]);
+            sg_strain_xx[g].push_back(eps[0]);
+            row.push_back(eps[1]);
           }
+        for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+          row.push_back(sg_strain_xx[g].back());
         sg_series->append(row);
         sg_time.push_back(t - t_arrival);
         direct_time.push_back(t - t_arrival);
@@ -721,6 +728,7 @@ namespace kolsky::scenes
 
           const auto &cracks = model->cracks();
           const double total = double(std::max<std::size_t>(1, cracks.size()));
+          double elastic_until = INFINITY; // the splitting crack's start, s from arrival
           S.set("cracks.total", cracks.size());
           S.set("cracks.ig_tension_share", double(crack_counts[0]) / total);
           S.set("cracks.ig_shear_share", double(crack_counts[1]) / total);
@@ -794,6 +802,8 @@ namespace kolsky::scenes
                                                          contact_zone_depth_ * diameter,
                                                          axial_band_half_width_ * diameter};
               const auto split = analysis::measure_splitting(points, geometry);
+              if (split.initiation_found)
+                elastic_until = split.initiation_time;
               S.set("cracks.contact_zone_depth_m", geometry.contact_depth);
               S.set("cracks.contact_zone_count", split.contact_zone_count);
               S.set("cracks.central_tension_count", split.central_tension_count);
@@ -833,13 +843,93 @@ namespace kolsky::scenes
           std::vector<double> rupture(specimen_gauges.size());
           for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
             rupture[g] = analysis::first_crossing(sg_time, sg_strain[g], gauges_.rupture_strain);
+          // What the lab gauge cannot see: the first tensile crack inside
+          // each gauge circle, the crack's true arrival.
+          std::vector<double> first_crack(specimen_gauges.size(), INFINITY);
+          for (const auto &crack : cracks)
+            for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+              if (!crack.shear && std::hypot(crack.x - specimen_gauges[g].centre().x,
+                                             crack.y - specimen_gauges[g].centre().y) < gauges_.specimen_radius)
+                first_crack[g] = std::min(first_crack[g], crack.time + t_wake - t_arrival);
+          std::string early_gauges;
           for (std::size_t g = 0; g < rupture.size(); ++g)
-            S.set("specimen_gauges.SG" + std::to_string(g + 1) + ".rupture_time_s", rupture[g]);
+            {
+              const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
+              S.set(key + "rupture_time_s", rupture[g]);
+              S.set(key + "first_crack_time_s", std::isfinite(first_crack[g]) ? first_crack[g] : std::nan(""));
+              if (std::isfinite(rupture[g]) && !(first_crack[g] <= rupture[g]))
+                early_gauges += (early_gauges.empty() ? "SG" : ", SG") + std::to_string(g + 1);
+            }
+          if (!early_gauges.empty())
+            {
+              const std::string warning =
+                early_gauges + " reached the rupture strain before any bond inside broke: the disc's elastic strain "
+                               "exceeds Gauges/Rupture strain, so the strain-based rupture times and crack velocity "
+                               "measure stiffness, not cracking; raise the rupture strain or use the first-crack times";
+              S.set("specimen_gauges.warning", warning);
+              std::cout << "shpb: warning: " << warning << std::endl;
+            }
           if (rupture.size() >= 2)
             {
               const double distance = std::abs(gauges_.specimen_positions[1] - gauges_.specimen_positions[0]);
               const double dt_r = rupture[1] - rupture[0];
               S.set("crack_velocity_m_per_s", std::isfinite(dt_r) && dt_r > 0 ? distance / dt_r : std::nan(""));
+              const double dt_c = first_crack[1] - first_crack[0];
+              S.set("crack_velocity_from_first_cracks_m_per_s",
+                    std::isfinite(dt_c) && dt_c > 0 ? distance / dt_c : std::nan(""));
+            }
+
+          // The disc's elastic constants from each gauge on the axis: the
+          // loading before the splitting crack starts and before the peak,
+          // where the faces' forces agree (|eta| within the equilibrium
+          // tolerance), as the static disc solution assumes.
+          std::vector<std::size_t> window;
+          {
+            double peak = 0;
+            std::size_t at = 0;
+            for (std::size_t i = 0; i < direct_time.size(); ++i)
+              if (direct_time[i] <= elastic_until && direct_force_in[i] + direct_force_out[i] > peak)
+                peak = direct_force_in[i] + direct_force_out[i], at = i;
+            for (std::size_t i = 0; i <= at && peak > 0; ++i)
+              {
+                const double sum = direct_force_in[i] + direct_force_out[i];
+                const double eta = 2 * (direct_force_in[i] - direct_force_out[i]) / sum;
+                if (direct_time[i] >= 0 && sum >= 0.1 * peak && std::abs(eta) <= setup_.equilibrium_tolerance)
+                  window.push_back(i);
+              }
+          }
+          for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+            {
+              const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
+              const double x = gauges_.specimen_positions[g] - disc_centre.x;
+              if (std::abs(x) + gauges_.specimen_radius >= 0.45 * diameter)
+                continue; // too near a face for the point-load solution
+              std::vector<double> sigma, exx, eyy;
+              for (const std::size_t i : window)
+                {
+                  sigma.push_back((direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness));
+                  exx.push_back(sg_strain_xx[g][i]);
+                  eyy.push_back(sg_strain[g][i]);
+                }
+              const auto fit =
+                analysis::fit_disc_elasticity(sigma, exx, eyy, analysis::gauge_stress_ratios(x, 0, gauges_.specimen_radius, diameter));
+              S.set(key + "elastic_fit_samples", fit.samples);
+              if (!fit.measured)
+                {
+                  S.set(key + "elastic_fit", "not measured: " + fit.why_not);
+                  continue;
+                }
+              S.set(key + "elastic_modulus_Pa", fit.modulus);
+              S.set(key + "poisson_ratio", fit.poisson);
+              S.set(key + "elastic_fit_relative_rms", fit.relative_rms);
+              if (g == 0)
+                {
+                  S.set("specimen.elastic_modulus_Pa", fit.modulus);
+                  S.set("specimen.poisson_ratio", fit.poisson);
+                  std::cout << "shpb: disc elastic modulus " << fit.modulus / 1e9 << " GPa, Poisson's ratio "
+                            << fit.poisson << " (SG1, " << fit.samples << " samples in equilibrium before cracking; "
+                            << "the strain rate uses E_s = " << setup_.static_modulus / 1e9 << " GPa)" << std::endl;
+                }
             }
         }
       output_seconds += seconds_since(t0);

@@ -1,0 +1,85 @@
+#include <kolsky/analysis/disc_elasticity.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace kolsky::analysis
+{
+  double axial_compression_ratio(double x, double diameter)
+  {
+    if (!(diameter > 0) || !(std::abs(x) < 0.5 * diameter))
+      throw std::invalid_argument("axial_compression_ratio: expected |x| < D/2 and D > 0");
+    return diameter * (2 / (diameter - 2 * x) + 2 / (diameter + 2 * x)) - 1;
+  }
+
+  std::array<double, 3> disc_stress(double x, double y, double diameter)
+  {
+    // Load along x at (+-R, 0): the textbook field with the axes swapped.
+    // r1, r2: distances to the loads; in units of P / (pi t) first.
+    const double R = 0.5 * diameter;
+    const double u1 = R - x, u2 = R + x; // distances along the load line
+    const double r1 = u1 * u1 + y * y, r2 = u2 * u2 + y * y;
+    const double r14 = r1 * r1, r24 = r2 * r2;
+    const double sxx = -2 * (u1 * u1 * u1 / r14 + u2 * u2 * u2 / r24 - 1 / (2 * R));
+    const double syy = -2 * (u1 * y * y / r14 + u2 * y * y / r24 - 1 / (2 * R));
+    const double sxy = 2 * (u1 * u1 * y / r14 - u2 * u2 * y / r24);
+    // sigma_t = 2 P / (pi D t) = P / (pi R t): divide the P / (pi t) units by 1 / R.
+    return {{sxx * R, syy * R, sxy * R}};
+  }
+
+  std::array<double, 2> gauge_stress_ratios(double x, double y, double radius, double diameter)
+  {
+    if (!(diameter > 0) || !(radius > 0) || std::hypot(x, y) + radius >= 0.5 * diameter)
+      throw std::invalid_argument("gauge_stress_ratios: the gauge circle must lie inside the disc");
+    // Midpoint rule in polar coordinates about the gauge centre: the field is
+    // smooth inside the disc, so 200 x 256 points are ample.
+    const int nr = 200, nt = 256;
+    double area = 0, mean_xx = 0, mean_yy = 0;
+    for (int i = 0; i < nr; ++i)
+      {
+        const double rho = (i + 0.5) * radius / nr;
+        for (int j = 0; j < nt; ++j)
+          {
+            const double phi = (j + 0.5) * 2 * M_PI / nt;
+            const auto s = disc_stress(x + rho * std::cos(phi), y + rho * std::sin(phi), diameter);
+            mean_xx += s[0] * rho, mean_yy += s[1] * rho, area += rho;
+          }
+      }
+    return {{mean_yy / area, -mean_xx / area}};
+  }
+
+  DiscElasticity fit_disc_elasticity(const std::vector<double> &sigma, const std::vector<double> &eps_xx,
+                                     const std::vector<double> &eps_yy, std::array<double, 2> ratios)
+  {
+    if (sigma.size() != eps_xx.size() || sigma.size() != eps_yy.size())
+      throw std::invalid_argument("fit_disc_elasticity: the stress and strain series differ in length");
+    const double p = ratios[0], q = ratios[1];
+    DiscElasticity r;
+    r.samples = sigma.size();
+    if (r.samples < 5)
+      {
+        r.why_not = "fewer than five samples in the fitting window";
+        return r;
+      }
+    double ss = 0, sy = 0, sx = 0;
+    for (std::size_t i = 0; i < sigma.size(); ++i)
+      ss += sigma[i] * sigma[i], sy += sigma[i] * eps_yy[i], sx -= sigma[i] * eps_xx[i];
+    const double a = sy / ss, b = sx / ss, det = b * q - a * p;
+    if (!(det > 0) || !(q > std::abs(p)))
+      {
+        r.why_not = "the gauge's strains do not fit an elastic disc (b q - a p <= 0)";
+        return r;
+      }
+    r.modulus = (q * q - p * p) / det;
+    r.poisson = (a * q - b * p) / det;
+    double misfit = 0, norm = 0;
+    for (std::size_t i = 0; i < sigma.size(); ++i)
+      {
+        misfit += std::pow(eps_yy[i] - a * sigma[i], 2) + std::pow(eps_xx[i] + b * sigma[i], 2);
+        norm += eps_yy[i] * eps_yy[i] + eps_xx[i] * eps_xx[i];
+      }
+    r.relative_rms = norm > 0 ? std::sqrt(misfit / norm) : 0;
+    r.measured = true;
+    return r;
+  }
+} // namespace kolsky::analysis

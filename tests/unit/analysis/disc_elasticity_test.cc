@@ -1,0 +1,100 @@
+#include <kolsky/analysis/disc_elasticity.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <utility>
+#include <random>
+#include <stdexcept>
+
+using namespace kolsky::analysis;
+
+TEST(DiscElasticity, CompressionRatioIsThreeAtTheCentre)
+{
+  EXPECT_DOUBLE_EQ(axial_compression_ratio(0, 0.05), 3.0);
+  // x = D/4: D (2/(D/2) + 2/(3D/2)) - 1 = 4 + 4/3 - 1.
+  EXPECT_NEAR(axial_compression_ratio(0.0125, 0.05), 13.0 / 3.0, 1e-12);
+  EXPECT_NEAR(axial_compression_ratio(-0.0125, 0.05), 13.0 / 3.0, 1e-12);
+  EXPECT_THROW(axial_compression_ratio(0.025, 0.05), std::invalid_argument);
+}
+
+TEST(DiscElasticity, PointLoadFieldIsTractionFreeAndInEquilibrium)
+{
+  const double D = 0.05, R = 0.5 * D;
+  const auto centre = disc_stress(0, 0, D);
+  EXPECT_NEAR(centre[0], -3.0, 1e-12);
+  EXPECT_NEAR(centre[1], 1.0, 1e-12);
+  EXPECT_NEAR(centre[2], 0.0, 1e-12);
+  // The rim carries no traction away from the two loads.
+  for (double theta = 0.2; theta < M_PI - 0.19; theta += 0.1)
+    for (double sign : {1.0, -1.0})
+      {
+        const double c = std::cos(theta), n = sign * std::sin(theta);
+        const auto s = disc_stress(R * c, R * n, D);
+        EXPECT_NEAR(s[0] * c + s[2] * n, 0.0, 1e-9) << theta;
+        EXPECT_NEAR(s[2] * c + s[1] * n, 0.0, 1e-9) << theta;
+      }
+  // div sigma = 0 inside (central differences).
+  const double h = 1e-6;
+  for (auto [x, y] : {std::pair{0.003, 0.007}, std::pair{-0.011, -0.004}, std::pair{0.015, 0.002}})
+    {
+      const auto xp = disc_stress(x + h, y, D), xm = disc_stress(x - h, y, D);
+      const auto yp = disc_stress(x, y + h, D), ym = disc_stress(x, y - h, D);
+      const double scale = std::abs(xp[0]) + std::abs(yp[1]) + 1;
+      EXPECT_NEAR((xp[0] - xm[0]) / (2 * h) + (yp[2] - ym[2]) / (2 * h), 0.0, 1e-5 * scale / h);
+      EXPECT_NEAR((xp[2] - xm[2]) / (2 * h) + (yp[1] - ym[1]) / (2 * h), 0.0, 1e-5 * scale / h);
+    }
+}
+
+TEST(DiscElasticity, SmallGaugesSeeThePointValues)
+{
+  const double D = 0.05;
+  const auto c = gauge_stress_ratios(0, 0, 1e-5, D);
+  EXPECT_NEAR(c[0], 1.0, 1e-6);
+  EXPECT_NEAR(c[1], 3.0, 1e-6);
+  const auto q = gauge_stress_ratios(0.0125, 0, 1e-5, D);
+  EXPECT_NEAR(q[0], 1.0, 1e-6);
+  EXPECT_NEAR(q[1], axial_compression_ratio(0.0125, D), 1e-6);
+  EXPECT_THROW(gauge_stress_ratios(0.02, 0, 6e-3, D), std::invalid_argument);
+}
+
+TEST(DiscElasticity, RecoversTheConstantsOfAnElasticDisc)
+{
+  // Strains from plane elasticity with E = 42.3 GPa, nu = 0.21, for a small
+  // gauge at the centre and large gauges at the centre and off it, with gauge
+  // noise of 1 % of the largest strain.
+  const double E = 42.3e9, nu = 0.21, D = 0.05;
+  std::mt19937 rng(5);
+  for (auto [x, radius] : {std::pair{0.0, 1e-4}, std::pair{0.0, 6e-3}, std::pair{0.0125, 4e-3}})
+    {
+      const auto ratios = gauge_stress_ratios(x, 0, radius, D);
+      const double p = ratios[0], q = ratios[1];
+      std::vector<double> sigma, exx, eyy;
+      const double peak = 20e6, noise = 0.01 * (q + nu * p) * peak / E;
+      std::normal_distribution<double> n(0, noise);
+      for (int i = 1; i <= 200; ++i)
+        {
+          const double st = peak * i / 200.0;
+          sigma.push_back(st);
+          exx.push_back(-(q + nu * p) * st / E + n(rng));
+          eyy.push_back((p + nu * q) * st / E + n(rng));
+        }
+      const auto r = fit_disc_elasticity(sigma, exx, eyy, ratios);
+      ASSERT_TRUE(r.measured) << r.why_not;
+      EXPECT_NEAR(r.modulus, E, 0.01 * E);
+      EXPECT_NEAR(r.poisson, nu, 0.01);
+      EXPECT_GT(r.relative_rms, 0.01); // the noise shows in the misfit ...
+      EXPECT_LT(r.relative_rms, 0.03); // ... and nothing else
+    }
+}
+
+TEST(DiscElasticity, RefusesWhatIsNotElastic)
+{
+  const std::vector<double> sigma{1, 2, 3, 4, 5}, zero(5, 0.0), grow{1, 2, 3, 4, 5};
+  const std::array<double, 2> centre{{1.0, 3.0}};
+  EXPECT_FALSE(fit_disc_elasticity(sigma, zero, zero, centre).measured); // no strain at all
+  EXPECT_FALSE(fit_disc_elasticity({1, 2}, {0, 0}, {0, 0}, centre).measured);
+  EXPECT_FALSE(fit_disc_elasticity(sigma, grow, grow, centre).measured); // eps_xx in tension
+  EXPECT_THROW(fit_disc_elasticity(sigma, zero, {0}, centre), std::invalid_argument);
+}
