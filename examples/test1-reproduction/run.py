@@ -25,8 +25,8 @@ STIFF_IG = ['Intergranular/Linear modulus=30e9', 'Intergranular/Bond modulus=30e
 CASES = {
     'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), 150 MPa smooth ramp', []),
     'table3-40MPa': ('Table 3, incident amplitude 40 MPa', ['Pulse/Amplitude=40e6']),
-    'ig5': ('IG moduli 5 GPa: the unbreakable disc\'s E is then the granite\'s 42.3 GPa (examples/disc-elasticity)',
-            ['Intergranular/Linear modulus=5e9', 'Intergranular/Bond modulus=5e9']),
+    'ig12': ('IG moduli 12 GPa, calibrated so that the disc\'s E is the granite\'s 42.3 GPa (examples/disc-elasticity)',
+             ['Intergranular/Linear modulus=12e9', 'Intergranular/Bond modulus=12e9']),
     'ig30': ('IG bond and linear moduli 30 GPa instead of 0.2 GPa', STIFF_IG),
     'ig30-flat20': ('IG moduli 30 GPa and a flattened disc, 2 alpha = 20 deg', STIFF_IG + ['Specimen source/Flattening angle=20']),
 }
@@ -88,6 +88,8 @@ def collect(folder, name, what):
         'strain_rate_s': s['strain_rate_per_s'],
         'xi_window_us': '%.0f-%.0f' % tuple(x * 1e6 for x in s['equilibrium_window_xi_s']),
         'crack_velocity_m_s': s.get('crack_velocity_m_per_s', float('nan')),
+        'crack_velocity_cracks_m_s': s.get('crack_velocity_from_first_cracks_m_per_s', float('nan')),
+        'gauge_warning': 'yes' if 'warning' in s.get('specimen_gauges', {}) else 'no',
         'ig_tension_share': cracks.get('ig_tension_share', float('nan')),
         'tg_tension_share': cracks.get('tg_tension_share', float('nan')),
         'cracks': cracks.get('total', 0),
@@ -109,6 +111,8 @@ def collect(folder, name, what):
 COLUMNS = [('peak_MPa', 'peak sigma [MPa]', '%.2f'), ('time_of_peak_us', 'time of peak [us]', '%.1f'),
            ('stress_rate_GPa_s', 'stress rate [GPa/s]', '%.1f'), ('strain_rate_s', 'strain rate [1/s]', '%.2f'),
            ('xi_window_us', 'window of xi within 5 % [us]', '%s'), ('crack_velocity_m_s', 'crack velocity SG1-SG2 [m/s]', '%.0f'),
+           ('crack_velocity_cracks_m_s', 'the same from the first cracks inside the gauges [m/s]', '%.0f'),
+           ('gauge_warning', 'a gauge ruptured with no bond inside it broken (the run warns)', '%s'),
            ('ig_tension_share', 'IG tension share', '%.2f'), ('tg_tension_share', 'TG tension share', '%.2f'),
            ('cracks', 'micro-cracks', '%d'), ('first_crack_from_centre_mm', 'first crack from centre [mm]', '%.1f'),
            ('contact_zone_cracks', 'cracks in the contact zones (within D/10 of a face)', '%d'),

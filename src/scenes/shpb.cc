@@ -857,13 +857,16 @@ namespace kolsky::scenes
               const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
               S.set(key + "rupture_time_s", rupture[g]);
               S.set(key + "first_crack_time_s", std::isfinite(first_crack[g]) ? first_crack[g] : std::nan(""));
-              if (std::isfinite(rupture[g]) && !(first_crack[g] <= rupture[g]))
+              // A crack's own strain field runs ahead of it: allow the time a
+              // crack at 1000 m/s (the paper's speed) takes to cross the circle.
+              const double lead = gauges_.specimen_radius / 1000.0;
+              if (std::isfinite(rupture[g]) && !(first_crack[g] <= rupture[g] + lead))
                 early_gauges += (early_gauges.empty() ? "SG" : ", SG") + std::to_string(g + 1);
             }
           if (!early_gauges.empty())
             {
               const std::string warning =
-                early_gauges + " reached the rupture strain before any bond inside broke: the disc's elastic strain "
+                early_gauges + " reached the rupture strain while no bond inside had broken: the disc's elastic strain "
                                "exceeds Gauges/Rupture strain, so the strain-based rupture times and crack velocity "
                                "measure stiffness, not cracking; raise the rupture strain or use the first-crack times";
               S.set("specimen_gauges.warning", warning);
