@@ -153,9 +153,11 @@ namespace kolsky::analysis
         r.eta.push_back(sum != 0 ? 2 * (p1 - p2) / sum : std::nan(""));
         r.xi.push_back(r.eta.back() / 4);
       }
-    if (std::abs(sample(record.incident, t0, dt, t_front + separation - dt)) > 0.02 * peak_in)
-      r.warning = "the incident wave has not ended when its reflection reaches gauge A: the waves overlap and their "
-                  "separation is approximate; use a longer bar or a shorter pulse";
+    r.waves_overlap = std::abs(sample(record.incident, t0, dt, t_front + separation - dt)) > 0.02 * peak_in;
+    if (r.waves_overlap)
+      r.warning = "the incident wave has not ended when its reflection reaches gauge A: the waves overlap, so the "
+                  "reflected wave, P1 and the stress made from them are wrong by the overlap; use a longer bar or "
+                  "a shorter pulse";
 
     const auto peak = std::max_element(r.tensile_stress.begin(), r.tensile_stress.end());
     const std::size_t ip = std::size_t(peak - r.tensile_stress.begin());

@@ -85,5 +85,6 @@ namespace kolsky::analysis
     summary.set("three_wave.force_convention", "compression positive");
     if (!r.warning.empty())
       summary.set("three_wave.warning", r.warning);
+    summary.set("three_wave.waves_overlap", r.waves_overlap);
   }
 } // namespace kolsky::analysis

@@ -688,6 +688,7 @@ namespace kolsky::scenes
       analysis::write_three_wave(waves, ctx.results, S);
 
       // The faces' own forces: the same stress formula on the directly measured P.
+      double interface_peak = std::nan(""), interface_peak_time = std::nan("");
       if (!direct_time.empty())
         {
           double peak = 0, at = 0;
@@ -698,6 +699,7 @@ namespace kolsky::scenes
                 peak = sigma, at = direct_time[i];
             }
           S.set("interface.peak_tensile_stress_Pa", peak);
+          interface_peak = peak, interface_peak_time = at;
           S.set("interface.time_of_peak_s", at);
           // Two measurements of one quantity: the gauges' three-wave peak and
           // the faces' own forces.
@@ -956,6 +958,10 @@ namespace kolsky::scenes
                 << std::endl;
       if (!waves.warning.empty())
         std::cout << "shpb: warning: " << waves.warning << std::endl;
+      if (waves.waves_overlap && std::isfinite(interface_peak))
+        std::cout << "shpb: the bar-gauge figures above are unreliable; the faces' own forces give a peak of "
+                  << interface_peak / 1e6 << " MPa at " << interface_peak_time * 1e6
+                  << " us (summary: interface.peak_tensile_stress_Pa)" << std::endl;
     }
   } // namespace
 

@@ -69,8 +69,13 @@ namespace kolsky::analysis
     double eta_window_start = 0, eta_window_end = 0; // s, longest run with |eta| <= tolerance
     double xi_window_start = 0, xi_window_end = 0;   // s, longest run with |xi| <= tolerance
     /// Non-empty when the incident and reflected waves overlap at gauge A (the
-    /// separation by windows is then only approximate).
+    /// separation by windows is then only approximate) or the stress still
+    /// rises at the end of the record.
     std::string warning;
+    /// The incident wave had not ended when its reflection reached gauge A:
+    /// the reflected wave, P1 and everything made from it are then wrong by
+    /// the overlap, however the numbers look.
+    bool waves_overlap = false;
   };
 
   /// Throws std::invalid_argument with a sentence when the record cannot be

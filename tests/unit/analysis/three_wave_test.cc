@@ -107,7 +107,12 @@ TEST(ThreeWave, FlagsOverlappingWavesAndBadRecords)
   Synthetic s;
   s.T = 400e-6; // longer than the 2 L_A / c = 289 us round trip
   s.build();
-  EXPECT_FALSE(analyse_three_waves(s.record, s.setup).warning.empty());
+  const auto overlapping = analyse_three_waves(s.record, s.setup);
+  EXPECT_FALSE(overlapping.warning.empty());
+  EXPECT_TRUE(overlapping.waves_overlap);
+  Synthetic fits; // the 120 us pulse ends well before its reflection returns
+  fits.build();
+  EXPECT_FALSE(analyse_three_waves(fits.record, fits.setup).waves_overlap);
   GaugeRecord flat{{0, 1, 2, 3, 4, 5, 6, 7, 8}, std::vector<double>(9, 0.0), std::vector<double>(9, 0.0)};
   EXPECT_THROW(analyse_three_waves(flat, s.setup), std::invalid_argument);
   GaugeRecord uneven = s.record;
