@@ -429,12 +429,40 @@ namespace kolsky::scenes
           // The faces touch the outermost particles with no overlap.
           wall_in = face(x_min, incident_.diameter, "incident face");
           wall_out = face(x_max, transmitted_.diameter, "transmitted face");
+          if (flattening_ > 0)
+            {
+              // A flat cut through whole particles is rough at their scale: a
+              // face rests on the one particle that stands out most. The disc
+              // packing's rim layer follows the circle, so at the flat's
+              // corners it reaches the cut plane and stands out: the load then
+              // enters off the axis through a single hinge-like particle.
+              std::size_t touch_in = 0, touch_out = 0;
+              for (std::size_t i = 1; i < p.size(); ++i)
+                {
+                  if (p.x[i] - p.radius[i] < p.x[touch_in] - p.radius[touch_in])
+                    touch_in = i;
+                  if (p.x[i] + p.radius[i] > p.x[touch_out] + p.radius[touch_out])
+                    touch_out = i;
+                }
+              const double flat_half_width = 0.5 * diameter * std::sin(0.5 * flattening_ * M_PI / 180);
+              S.set("specimen.incident_face_touch_y_m", p.y[touch_in] - 0.5 * (y_min + y_max));
+              S.set("specimen.transmitted_face_touch_y_m", p.y[touch_out] - 0.5 * (y_min + y_max));
+              for (const auto &[name, i] : {std::pair{"incident", touch_in}, std::pair{"transmitted", touch_out}})
+                if (std::abs(p.y[i] - 0.5 * (y_min + y_max)) > 0.5 * flat_half_width)
+                  std::cout << "shpb: warning: the " << name << " face first touches the flat at y = "
+                            << (p.y[i] - 0.5 * (y_min + y_max)) * 1e3 << " mm, in the outer half of its "
+                            << flat_half_width * 1e3 << " mm half-width: the flats are cut through a disc packing "
+                            << "whose rim layer stands out at their corners, so the load enters off the axis through "
+                            << "one particle; the flattened-disc results are not those of a machined flat"
+                            << std::endl;
+            }
           for (const double x : gauges_.specimen_positions)
             specimen_gauges.emplace_back(*model, dem::Vec2{x, 0.0}, gauges_.specimen_radius);
           model->compute_forces();
           model->reset_energy_account();
           S.set("specimen.diameter_m", diameter);
           S.set("specimen.height_m", y_max - y_min);
+          S.set("specimen.distance_between_faces_m", x_max - x_min);
         }
       else
         diameter = 0.05;
