@@ -14,26 +14,18 @@ import argparse
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..'))
+from kolsky_examples import find_kolsky, pyplot  # noqa: E402
 
 SWEEP = {
     'fem1d': {1: [10e-3, 5e-3, 2.5e-3, 1.25e-3], 2: [20e-3, 10e-3, 5e-3, 2.5e-3], 4: [40e-3, 20e-3, 10e-3]},
     'fem2d': {1: [6.25e-3, 3.125e-3], 2: [12.5e-3, 6.25e-3], 4: [25e-3, 12.5e-3]},
     'axisymmetric': {1: [6.25e-3, 3.125e-3], 2: [12.5e-3, 6.25e-3], 4: [25e-3, 12.5e-3]},
 }
-
-
-def find_kolsky(given):
-    candidates = [given] if given else []
-    candidates += [shutil.which('kolsky') or '', os.path.join(HERE, '../../build/src/kolsky')]
-    for c in candidates:
-        if c and os.access(c, os.X_OK):
-            return c
-    sys.exit('run.py: no kolsky executable found; pass --kolsky PATH')
 
 
 def run_case(kolsky, out, model, h, p):
@@ -107,12 +99,8 @@ def main():
         f.write('\nObserved orders in h (successive halvings, rel. L2 error):\n\n')
         for (model, p), rs in sorted(order.items()):
             f.write('- %s p=%d: %s\n' % (model, p, ', '.join('%.2f' % x for x in rs)))
-    try:
-        import matplotlib
-        matplotlib.use('Agg')
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print('run.py: matplotlib missing, no plot')
+    plt = pyplot()
+    if plt is None:
         return 0
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
     markers = {'fem1d': 'o', 'fem2d': 's', 'axisymmetric': '^'}

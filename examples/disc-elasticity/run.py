@@ -20,11 +20,12 @@ import argparse
 import csv
 import json
 import os
-import shutil
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..'))
+from kolsky_examples import find_kolsky  # noqa: E402
 MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 UNBREAKABLE = ['Minerals/Tensile strengths=1e12, 1e12, 1e12, 1e12', 'Minerals/Cohesions=1e12, 1e12, 1e12, 1e12',
                'Intergranular/Tensile strength=1e12', 'Intergranular/Cohesion=1e12', 'Pulse/Amplitude=40e6',
@@ -39,13 +40,6 @@ def loading(modulus):
     if modulus < 1e9:
         return ['Pulse/Rise=500e-6', 'Integration/Specimen time=450e-6']
     return ['Integration/Specimen time=150e-6']
-
-
-def find_kolsky(given):
-    for c in ([given] if given else []) + [shutil.which('kolsky') or '', os.path.join(HERE, '../../build/src/kolsky')]:
-        if c and os.access(c, os.X_OK):
-            return c
-    sys.exit('run.py: no kolsky executable found; pass --kolsky PATH')
 
 
 def main():

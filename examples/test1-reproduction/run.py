@@ -13,11 +13,12 @@ from runs already in FOLDER/runs.
 import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..'))
+from kolsky_examples import find_kolsky, pyplot  # noqa: E402
 MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 
 STIFF_IG = ['Intergranular/Linear modulus=30e9', 'Intergranular/Bond modulus=30e9']
@@ -35,15 +36,6 @@ PAPER = {'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'str
          'xi_window_us': '50-106', 'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
          'tg_tension_share': '0.25 static, 0.46 at 12.5 /s',
          'splitting_start_x_mm': 'near 0 ("initiated from the middle part")'}
-
-
-def find_kolsky(given):
-    candidates = [given] if given else []
-    candidates += [shutil.which('kolsky') or '', os.path.join(HERE, '../../build/src/kolsky')]
-    for c in candidates:
-        if c and os.access(c, os.X_OK):
-            return c
-    sys.exit('run.py: no kolsky executable found; pass --kolsky PATH')
 
 
 def run_case(kolsky, folder, overrides, threads):
@@ -171,13 +163,9 @@ def main():
         for r in rows:
             f.write('- `%s`: %s%s\n' % (r['case'], r['what'], ('; analysis warning: ' + r['warning']) if r['warning'] else ''))
     print(open(os.path.join(args.out, 'reproduction.md')).read())
-    try:
-        import h5py
-        import matplotlib
-        matplotlib.use('Agg')
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print('run.py: matplotlib or h5py missing, no plot')
+    import h5py  # collect() has read the runs with it already
+    plt = pyplot()
+    if plt is None:
         return 0
     fig, ax = plt.subplots(figsize=(7.5, 5))
     for r in rows:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace kolsky::analysis
 {
@@ -19,6 +20,24 @@ namespace kolsky::analysis
     return 2 * upper_half;
   }
 
+  std::pair<double, std::size_t> median_of_earliest(const std::vector<double> &time, const std::vector<double> &value)
+  {
+    if (time.size() != value.size())
+      throw std::invalid_argument("median_of_earliest: the time and value lists differ in length");
+    if (time.empty())
+      return {std::nan(""), 0};
+    std::vector<std::size_t> order(time.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return time[a] < time[b]; });
+    const std::size_t n = std::min(time.size(), std::max<std::size_t>(5, time.size() / 10));
+    std::vector<double> earliest;
+    for (std::size_t k = 0; k < n; ++k)
+      earliest.push_back(value[order[k]]);
+    std::nth_element(earliest.begin(), earliest.begin() + n / 2, earliest.end());
+    return {earliest[n / 2], n};
+  }
+
   SplittingPattern measure_splitting(const std::vector<CrackPoint> &cracks, const SplittingGeometry &g)
   {
     if (!(g.radius > 0) || !(g.face_x > 0) || g.face_x > g.radius || !(g.contact_depth >= 0) ||
@@ -27,7 +46,8 @@ namespace kolsky::analysis
                                   "and a positive band half-width");
     SplittingPattern p;
     const double inner = g.face_x - g.contact_depth; // |x| < inner is outside the contact zones
-    std::vector<const CrackPoint *> outside;
+    std::vector<double> outside_time, outside_abs_x;
+    const CrackPoint *first = nullptr;
     std::size_t in_band = 0;
     for (const CrackPoint &c : cracks)
       {
@@ -39,26 +59,23 @@ namespace kolsky::analysis
         p.central_tension_count += std::hypot(c.x, c.y) < 0.5 * g.radius;
         if (!in_zone)
           {
-            outside.push_back(&c);
+            outside_time.push_back(c.time);
+            outside_abs_x.push_back(std::abs(c.x));
             in_band += std::abs(c.y) < g.band_half_width;
+            if (!first || c.time < first->time)
+              first = &c;
           }
       }
     p.axial_band_area_share = disc_strip_area(g.radius, g.band_half_width, inner) /
                               disc_strip_area(g.radius, g.radius, inner);
-    if (outside.empty())
+    if (!first)
       return p;
-    p.axial_band_tension_share = double(in_band) / double(outside.size());
-    std::stable_sort(outside.begin(), outside.end(), [](auto a, auto b) { return a->time < b->time; });
+    p.axial_band_tension_share = double(in_band) / double(outside_time.size());
     p.initiation_found = true;
-    p.initiation_time = outside.front()->time;
-    p.initiation_x = outside.front()->x;
-    p.initiation_y = outside.front()->y;
-    p.early_count = std::min(outside.size(), std::max<std::size_t>(5, outside.size() / 10));
-    std::vector<double> abs_x;
-    for (std::size_t k = 0; k < p.early_count; ++k)
-      abs_x.push_back(std::abs(outside[k]->x));
-    std::nth_element(abs_x.begin(), abs_x.begin() + abs_x.size() / 2, abs_x.end());
-    p.early_median_abs_x = abs_x[abs_x.size() / 2];
+    p.initiation_time = first->time;
+    p.initiation_x = first->x;
+    p.initiation_y = first->y;
+    std::tie(p.early_median_abs_x, p.early_count) = median_of_earliest(outside_time, outside_abs_x);
     return p;
   }
 } // namespace kolsky::analysis

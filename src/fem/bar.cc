@@ -30,60 +30,65 @@ namespace kolsky::fem
   using dealii::Vector;
 
   // ------------------------------------------------------------ enum names
-  BarModel parse_bar_model(const std::string &name)
+  namespace
   {
-    if (name == "fem1d")
-      return BarModel::fem1d;
-    if (name == "fem2d")
-      return BarModel::fem2d;
-    if (name == "axisymmetric")
-      return BarModel::axisymmetric;
-    throw std::invalid_argument("unknown bar model '" + name + "' (fem1d, fem2d, axisymmetric)");
-  }
+    // One table per enum gives both directions and the error's list of names.
+    template <class E>
+    struct Name
+    {
+      const char *text;
+      E value;
+    };
+
+    template <class E, std::size_t N>
+    E parse_name(const std::string &name, const Name<E> (&names)[N], const char *what)
+    {
+      std::string expected;
+      for (const Name<E> &n : names)
+        {
+          if (name == n.text)
+            return n.value;
+          expected += (expected.empty() ? "" : ", ") + std::string(n.text);
+        }
+      throw std::invalid_argument("unknown " + std::string(what) + " '" + name + "' (" + expected + ")");
+    }
+
+    template <class E, std::size_t N>
+    std::string name_of(E value, const Name<E> (&names)[N])
+    {
+      for (const Name<E> &n : names)
+        if (n.value == value)
+          return n.text;
+      throw std::logic_error("an enum value without a name");
+    }
+
+    constexpr Name<BarModel> bar_models[] = {
+      {"fem1d", BarModel::fem1d}, {"fem2d", BarModel::fem2d}, {"axisymmetric", BarModel::axisymmetric}};
+    constexpr Name<CrossSection> cross_sections[] = {{"strip", CrossSection::strip}, {"round", CrossSection::round}};
+    constexpr Name<EndCondition> end_conditions[] = {
+      {"free", EndCondition::free}, {"fixed", EndCondition::fixed}, {"dashpot", EndCondition::dashpot}};
+    constexpr Name<StiffnessOperator> stiffness_operators[] = {{"auto", StiffnessOperator::automatic},
+                                                               {"sparse matrix", StiffnessOperator::sparse_matrix},
+                                                               {"matrix-free", StiffnessOperator::matrix_free}};
+  } // namespace
+
+  BarModel parse_bar_model(const std::string &name) { return parse_name(name, bar_models, "bar model"); }
   CrossSection parse_cross_section(const std::string &name)
   {
-    if (name == "strip")
-      return CrossSection::strip;
-    if (name == "round")
-      return CrossSection::round;
-    throw std::invalid_argument("unknown cross-section '" + name + "' (strip, round)");
+    return parse_name(name, cross_sections, "cross-section");
   }
   EndCondition parse_end_condition(const std::string &name)
   {
-    if (name == "free")
-      return EndCondition::free;
-    if (name == "fixed")
-      return EndCondition::fixed;
-    if (name == "dashpot")
-      return EndCondition::dashpot;
-    throw std::invalid_argument("unknown end condition '" + name + "' (free, fixed, dashpot)");
-  }
-  std::string to_string(BarModel m)
-  {
-    return m == BarModel::fem1d ? "fem1d" : m == BarModel::fem2d ? "fem2d" : "axisymmetric";
+    return parse_name(name, end_conditions, "end condition");
   }
   StiffnessOperator parse_stiffness_operator(const std::string &name)
   {
-    if (name == "auto")
-      return StiffnessOperator::automatic;
-    if (name == "sparse matrix")
-      return StiffnessOperator::sparse_matrix;
-    if (name == "matrix-free")
-      return StiffnessOperator::matrix_free;
-    throw std::invalid_argument("unknown stiffness operator '" + name +
-                                "' (auto, sparse matrix, matrix-free)");
+    return parse_name(name, stiffness_operators, "stiffness operator");
   }
-  std::string to_string(CrossSection c) { return c == CrossSection::strip ? "strip" : "round"; }
-  std::string to_string(EndCondition e)
-  {
-    return e == EndCondition::free ? "free" : e == EndCondition::fixed ? "fixed" : "dashpot";
-  }
-  std::string to_string(StiffnessOperator o)
-  {
-    return o == StiffnessOperator::automatic       ? "auto"
-           : o == StiffnessOperator::sparse_matrix ? "sparse matrix"
-                                                   : "matrix-free";
-  }
+  std::string to_string(BarModel m) { return name_of(m, bar_models); }
+  std::string to_string(CrossSection c) { return name_of(c, cross_sections); }
+  std::string to_string(EndCondition e) { return name_of(e, end_conditions); }
+  std::string to_string(StiffnessOperator o) { return name_of(o, stiffness_operators); }
 
   // `kolsky bench fem` (400 cells along a 1.5 m bar, 8 across in 2D; table
   // in examples/bar-convergence/README.md) measured the cell loop faster for

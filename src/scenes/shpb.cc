@@ -445,16 +445,18 @@ namespace kolsky::scenes
                     touch_out = i;
                 }
               const double flat_half_width = 0.5 * diameter * std::sin(0.5 * flattening_ * M_PI / 180);
-              S.set("specimen.incident_face_touch_y_m", p.y[touch_in] - 0.5 * (y_min + y_max));
-              S.set("specimen.transmitted_face_touch_y_m", p.y[touch_out] - 0.5 * (y_min + y_max));
               for (const auto &[name, i] : {std::pair{"incident", touch_in}, std::pair{"transmitted", touch_out}})
-                if (std::abs(p.y[i] - 0.5 * (y_min + y_max)) > 0.5 * flat_half_width)
-                  std::cout << "shpb: warning: the " << name << " face first touches the flat at y = "
-                            << (p.y[i] - 0.5 * (y_min + y_max)) * 1e3 << " mm, in the outer half of its "
-                            << flat_half_width * 1e3 << " mm half-width: the flats are cut through a disc packing "
-                            << "whose rim layer stands out at their corners, so the load enters off the axis through "
-                            << "one particle; the flattened-disc results are not those of a machined flat"
-                            << std::endl;
+                {
+                  const double y = p.y[i] - disc_centre.y;
+                  S.set(std::string("specimen.") + name + "_face_touch_y_m", y);
+                  if (std::abs(y) > 0.5 * flat_half_width)
+                    std::cout << "shpb: warning: the " << name << " face first touches the flat at y = " << y * 1e3
+                              << " mm, in the outer half of its "
+                              << flat_half_width * 1e3 << " mm half-width: the flats are cut through a disc packing "
+                              << "whose rim layer stands out at their corners, so the load enters off the axis through "
+                              << "one particle; the flattened-disc results are not those of a machined flat"
+                              << std::endl;
+                }
             }
           for (const double x : gauges_.specimen_positions)
             specimen_gauges.emplace_back(*model, dem::Vec2{x, 0.0}, gauges_.specimen_radius);
@@ -766,39 +768,32 @@ namespace kolsky::scenes
           S.set("cracks.tg_shear_share", double(crack_counts[3]) / total);
           model->write_cracks(ctx.results);
           ctx.results.write_scalar("/dem/clock_start_s", t_wake, "s"); // DEM time 0 in the scene's time
-          std::vector<double> ct, cr, cl, hist(18, 0.0);
+          // ct: crack times from the front's arrival (the DEM's clock starts at t_wake).
+          std::vector<double> ct, cr, cl, distances, hist(18, 0.0);
+          std::vector<analysis::CrackPoint> points; // about the disc's centre
           double first = INFINITY, first_distance = 0;
           for (const auto &c : cracks)
             {
-              ct.push_back(c.time + t_wake - t_arrival); // the DEM's clock starts at t_wake
+              ct.push_back(c.time + t_wake - t_arrival);
               cr.push_back(c.radius);
               cl.push_back(c.width);
+              distances.push_back(std::hypot(c.x, c.y));
+              points.push_back({ct.back(), c.x - disc_centre.x, c.y - disc_centre.y, c.shear});
               if (!c.shear)
                 hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
-              if (c.time < first)
-                first = c.time, first_distance = std::hypot(c.x, c.y);
+              if (ct.back() < first)
+                first = ct.back(), first_distance = distances.back();
             }
           if (!cracks.empty())
             {
-              // Where fracture starts: the median distance from the disc
-              // centre of the earliest tenth of the cracks (at least five).
-              std::vector<std::size_t> order(cracks.size());
-              for (std::size_t k = 0; k < order.size(); ++k)
-                order[k] = k;
-              std::stable_sort(order.begin(), order.end(),
-                               [&](auto a, auto b) { return cracks[a].time < cracks[b].time; });
-              const std::size_t n_first = std::min(cracks.size(), std::max<std::size_t>(5, cracks.size() / 10));
-              std::vector<double> distances;
-              for (std::size_t k = 0; k < n_first; ++k)
-                distances.push_back(std::hypot(cracks[order[k]].x, cracks[order[k]].y));
-              std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
-              S.set("cracks.early_median_distance_from_centre_m", distances[distances.size() / 2]);
-              S.set("cracks.early_count", n_first);
+              const auto [early_median, early_count] = analysis::median_of_earliest(ct, distances);
+              S.set("cracks.early_median_distance_from_centre_m", early_median);
+              S.set("cracks.early_count", early_count);
             }
           ctx.results.write_vector("/dem/tension_crack_orientation_histogram", hist, "count per 10 degrees from the loading axis");
           if (!cracks.empty())
             {
-              S.set("cracks.first_time_s", first + t_wake - t_arrival);
+              S.set("cracks.first_time_s", first);
               S.set("cracks.first_distance_from_centre_m", first_distance);
               std::vector<double> times;
               for (double s = 0; s <= specimen_time_; s += dem_interval_)
@@ -825,9 +820,6 @@ namespace kolsky::scenes
               S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);
 
               // Splitting against crushing: the contact zones apart.
-              std::vector<analysis::CrackPoint> points;
-              for (const auto &c : cracks)
-                points.push_back({c.time + t_wake - t_arrival, c.x - disc_centre.x, c.y - disc_centre.y, c.shear});
               const analysis::SplittingGeometry geometry{0.5 * diameter, std::min(face_half_distance, 0.5 * diameter),
                                                          contact_zone_depth_ * diameter,
                                                          axial_band_half_width_ * diameter};
@@ -876,11 +868,11 @@ namespace kolsky::scenes
           // What the lab gauge cannot see: the first tensile crack inside
           // each gauge circle, the crack's true arrival.
           std::vector<double> first_crack(specimen_gauges.size(), INFINITY);
-          for (const auto &crack : cracks)
+          for (std::size_t k = 0; k < cracks.size(); ++k)
             for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
-              if (!crack.shear && std::hypot(crack.x - specimen_gauges[g].centre().x,
-                                             crack.y - specimen_gauges[g].centre().y) < gauges_.specimen_radius)
-                first_crack[g] = std::min(first_crack[g], crack.time + t_wake - t_arrival);
+              if (!cracks[k].shear && std::hypot(cracks[k].x - specimen_gauges[g].centre().x,
+                                                 cracks[k].y - specimen_gauges[g].centre().y) < gauges_.specimen_radius)
+                first_crack[g] = std::min(first_crack[g], ct[k]);
           std::string early_gauges;
           for (std::size_t g = 0; g < rupture.size(); ++g)
             {

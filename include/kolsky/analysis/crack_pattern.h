@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace kolsky::analysis
@@ -45,6 +46,11 @@ namespace kolsky::analysis
     double early_median_abs_x = 0;
     std::size_t early_count = 0;
   };
+
+  /// The median of `value` over the earliest tenth (at least five) of the
+  /// entries in `time` order (ties keep their order), and how many that is;
+  /// {NaN, 0} when there are none. Where fracture starts, as a number.
+  std::pair<double, std::size_t> median_of_earliest(const std::vector<double> &time, const std::vector<double> &value);
 
   SplittingPattern measure_splitting(const std::vector<CrackPoint> &cracks, const SplittingGeometry &geometry);
 

@@ -89,3 +89,20 @@ TEST(CrackPattern, RejectsImpossibleGeometry)
   EXPECT_THROW(measure_splitting({}, {0.01, 0.01, 0.01, 0.001}), std::invalid_argument);   // zones meet
   EXPECT_THROW(measure_splitting({}, {0.01, 0.01, 0.001, 0}), std::invalid_argument);
 }
+
+TEST(CrackPattern, MedianOfTheEarliestTenth)
+{
+  // 60 entries in reverse time order: the earliest tenth is the six with the
+  // smallest times, values 54..59, whose upper median is 57.
+  std::vector<double> time, value;
+  for (int k = 0; k < 60; ++k)
+    time.push_back(60.0 - k), value.push_back(k);
+  const auto [median, count] = median_of_earliest(time, value);
+  EXPECT_EQ(count, 6u);
+  EXPECT_DOUBLE_EQ(median, 57.0);
+  // Fewer than 50 entries: at least five of them, or all.
+  EXPECT_EQ(median_of_earliest({3, 1, 2}, {30, 10, 20}).second, 3u);
+  EXPECT_DOUBLE_EQ(median_of_earliest({3, 1, 2}, {30, 10, 20}).first, 20.0);
+  EXPECT_TRUE(std::isnan(median_of_earliest({}, {}).first));
+  EXPECT_THROW(median_of_earliest({1}, {}), std::invalid_argument);
+}
