@@ -22,17 +22,28 @@ from kolsky_examples import find_kolsky, pyplot  # noqa: E402
 MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 
 STIFF_IG = ['Intergranular/Linear modulus=30e9', 'Intergranular/Bond modulus=30e9']
+# IG moduli that give the unbreakable main-job disc the granite's E = 42.3 GPa
+# (examples/disc-elasticity).
+CALIBRATED_IG = ['Intergranular/Linear modulus=@CAL@', 'Intergranular/Bond modulus=@CAL@']
+FLAT20 = ['Specimen source/Flattening angle=20']
+# The radius law centred in [R_min, R_max] and Table 3's grain sizes as printed.
+CENTRED = ['Specimen/Radius mean=0.1064e-3', 'Specimen/Radius std=0.02e-3',
+           'Minerals/Mean grain sizes=1.43e-3, 2.42e-3, 0.98e-3, 1.17e-3']
 # name -> (what changes, --set overrides on top of the main job)
 CASES = {
-    'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), 150 MPa smooth ramp', []),
+    'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), the paper\'s particle and grain '
+               'counts, 150 MPa smooth ramp', []),
+    'table3-centred': ('the radius law centred in its window and Table 3\'s grain sizes as printed (46,000 particles, '
+                       '975 grains)', CENTRED),
     'table3-40MPa': ('Table 3, incident amplitude 40 MPa', ['Pulse/Amplitude=40e6']),
-    'ig12': ('IG moduli 12 GPa, calibrated so that the disc\'s E is the granite\'s 42.3 GPa (examples/disc-elasticity)',
-             ['Intergranular/Linear modulus=12e9', 'Intergranular/Bond modulus=12e9']),
+    'igcal': ('IG moduli @CALGPA@ GPa, calibrated so that the disc\'s E is the granite\'s 42.3 GPa '
+              '(examples/disc-elasticity)', CALIBRATED_IG),
+    'igcal-flat20': ('calibrated IG moduli and a flattened disc, loading angle 2 alpha = 20 deg', CALIBRATED_IG + FLAT20),
     'ig30': ('IG bond and linear moduli 30 GPa instead of 0.2 GPa', STIFF_IG),
-    'ig30-flat20': ('IG moduli 30 GPa and a flattened disc, 2 alpha = 20 deg', STIFF_IG + ['Specimen source/Flattening angle=20']),
+    'ig30-flat20': ('IG moduli 30 GPa and a flattened disc, 2 alpha = 20 deg', STIFF_IG + FLAT20),
 }
 
-PAPER = {'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'strain_rate_s': 9.0,
+PAPER = {'particles': 68693, 'grains': 2052, 'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'strain_rate_s': 9.0,
          'xi_window_us': '50-106', 'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
          'tg_tension_share': '0.25 static, 0.46 at 12.5 /s',
          'splitting_start_x_mm': 'near 0 ("initiated from the middle part")'}
@@ -74,6 +85,7 @@ def collect(folder, name, what):
     diameter = s['specimen']['diameter_m']
     return {
         'case': name, 'what': what,
+        'particles': s['specimen']['particles'], 'grains': s['specimen']['grains'],
         'peak_MPa': s['dynamic_tensile_strength_Pa'] / 1e6,
         'time_of_peak_us': s['time_of_peak_s'] * 1e6,
         'stress_rate_GPa_s': s['stress_rate_Pa_per_s'] / 1e9,
@@ -100,7 +112,7 @@ def collect(folder, name, what):
     }
 
 
-COLUMNS = [('peak_MPa', 'peak sigma [MPa]', '%.2f'), ('time_of_peak_us', 'time of peak [us]', '%.1f'),
+COLUMNS = [('particles', 'particles', '%d'), ('grains', 'grains', '%d'), ('peak_MPa', 'peak sigma [MPa]', '%.2f'), ('time_of_peak_us', 'time of peak [us]', '%.1f'),
            ('stress_rate_GPa_s', 'stress rate [GPa/s]', '%.1f'), ('strain_rate_s', 'strain rate [1/s]', '%.2f'),
            ('xi_window_us', 'window of xi within 5 % [us]', '%s'), ('crack_velocity_m_s', 'crack velocity SG1-SG2 [m/s]', '%.0f'),
            ('crack_velocity_cracks_m_s', 'the same from the first cracks inside the gauges [m/s]', '%.0f'),

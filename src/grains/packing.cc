@@ -9,21 +9,59 @@
 
 namespace kolsky::grains
 {
+  SpecimenShape SpecimenShape::flattened(double radius, double loading_angle_deg)
+  {
+    SpecimenShape s;
+    s.kind   = Kind::flattened_disc;
+    s.radius = radius;
+    s.flat_x = radius * std::cos(0.5 * loading_angle_deg * M_PI / 180);
+    return s;
+  }
+
   double SpecimenShape::area() const
   {
-    return kind == Kind::disc ? M_PI * radius * radius : width * height;
+    switch (kind)
+      {
+        case Kind::disc:
+          return M_PI * radius * radius;
+        case Kind::rectangle:
+          return width * height;
+        case Kind::flattened_disc:
+          {
+            // Less two circular segments of half-angle alpha, R^2 (alpha - sin alpha cos alpha) each.
+            const double alpha = std::acos(std::clamp(flat_x / radius, -1.0, 1.0));
+            return M_PI * radius * radius - 2 * radius * radius * (alpha - std::sin(alpha) * std::cos(alpha));
+          }
+      }
+    return 0;
   }
 
   bool SpecimenShape::holds(const Eigen::Vector2d &p, double r) const
   {
-    if (kind == Kind::disc)
-      return p.norm() + r <= radius;
-    return std::abs(p.x()) + r <= 0.5 * width && std::abs(p.y()) + r <= 0.5 * height;
+    switch (kind)
+      {
+        case Kind::disc:
+          return p.norm() + r <= radius;
+        case Kind::rectangle:
+          return std::abs(p.x()) + r <= 0.5 * width && std::abs(p.y()) + r <= 0.5 * height;
+        case Kind::flattened_disc:
+          return p.norm() + r <= radius && std::abs(p.x()) + r <= flat_x;
+      }
+    return false;
   }
 
   Eigen::Vector2d SpecimenShape::half_extent() const
   {
-    return kind == Kind::disc ? Eigen::Vector2d(radius, radius) : Eigen::Vector2d(0.5 * width, 0.5 * height);
+    switch (kind)
+      {
+        case Kind::disc:
+          return {radius, radius};
+        case Kind::rectangle:
+          return {0.5 * width, 0.5 * height};
+        case Kind::flattened_disc:
+          return {flat_x, radius};
+      }
+    return {0, 0};
   }
 
   namespace
@@ -104,16 +142,21 @@ namespace kolsky::grains
     {
       std::vector<Eigen::Vector2d> out;
       Eigen::Vector2d cand[2];
-      if (shape.kind == SpecimenShape::Kind::disc)
+      if (shape.is_disc_like())
         {
           if (circle_circle(a, ra + rho, Eigen::Vector2d::Zero(), shape.radius * (1 - 1e-12) - rho, cand))
             out.assign(cand, cand + 2);
-          return out;
+          if (shape.kind == SpecimenShape::Kind::disc)
+            return out;
         }
-      for (int axis = 0; axis < 2; ++axis)
+      // Straight walls: the rectangle's four, the flattened disc's two flats
+      // (the callers drop positions outside the arcs).
+      const bool flats_only = shape.kind == SpecimenShape::Kind::flattened_disc;
+      for (int axis = 0; axis < (flats_only ? 1 : 2); ++axis)
         for (const double side : {-1.0, 1.0})
           {
-            const double wall = side * (0.5 * (axis == 0 ? shape.width : shape.height) * (1 - 1e-12) - rho);
+            const double half = flats_only ? shape.flat_x : 0.5 * (axis == 0 ? shape.width : shape.height);
+            const double wall = side * (half * (1 - 1e-12) - rho);
             const double off  = wall - a(axis);
             const double da   = ra + rho;
             if (std::abs(off) > da)
@@ -162,13 +205,13 @@ namespace kolsky::grains
     // only).
     const Eigen::Vector2d hext = P.shape.half_extent();
     const double hmax          = hext.maxCoeff();
+    const bool round = P.shape.is_disc_like();
     auto depth = [&](const Eigen::Vector2d &q) {
-      if (P.shape.kind == SpecimenShape::Kind::disc)
+      if (round)
         return q.norm();
       return std::max(std::abs(q.x()) / hext.x(), std::abs(q.y()) / hext.y()) * hmax;
     };
-    const double limit = (P.shape.kind == SpecimenShape::Kind::disc ? P.shape.radius : hmax) +
-                         2 * D.r_max * hmax / hext.minCoeff();
+    const double limit = (round ? P.shape.radius : hmax) + 2 * D.r_max * (round ? 1.0 : hmax / hext.minCoeff());
     const double half  = limit + 4 * D.r_max;
     CellGrid grid(half, 2 * D.r_max);
 
@@ -224,6 +267,58 @@ namespace kolsky::grains
             theta = next_theta;
             wall_disc((R - rn) * Eigen::Vector2d(std::cos(theta), std::sin(theta)), rn);
             prev_r = rn;
+          }
+      }
+    else if (P.boundary_layer && P.shape.kind == SpecimenShape::Kind::flattened_disc)
+      {
+        // The same row, walked counter-clockwise from the top of the arc
+        // (where the gap that closes the row is away from the loaded flats):
+        // each disc touches the one before and the outline (arc or flat), at
+        // the smallest angular advance that keeps it inside, so at a corner
+        // the row turns from arc to flat without standing out.
+        auto angle_of = [](const Eigen::Vector2d &q) { return std::atan2(q.y(), q.x()); };
+        auto clear = [&](const Eigen::Vector2d &q, double rho) {
+          bool ok = true;
+          grid.for_neighbours(q, [&](std::uint32_t j) {
+            if ((c[j] - q).norm() < r[j] + rho - 1e-12 * D.r_min)
+              ok = false;
+          });
+          return ok;
+        };
+        const double r0 = sample_radius(D, rng);
+        add(Eigen::Vector2d(0, P.shape.radius * (1 - 1e-12) - r0), r0);
+        in_front[0] = 0;
+        std::uint32_t last = 0;
+        double travelled = 0; // angle swept from the first disc, rad
+        double rn = sample_radius(D, rng);
+        while (true)
+          {
+            bool placed = false;
+            for (const double rho : {rn, D.r_min})
+              {
+                double best = INFINITY;
+                Eigen::Vector2d best_q;
+                for (const auto &q : wall_positions(P.shape, c[last], r[last], rho))
+                  {
+                    double advance = angle_of(q) - angle_of(c[last]);
+                    if (advance <= -M_PI)
+                      advance += 2 * M_PI;
+                    if (advance > 0 && advance < best && P.shape.holds(q, rho * (1 - 1e-9)) && clear(q, rho))
+                      best = advance, best_q = q;
+                  }
+                if (best < INFINITY && travelled + best < 2 * M_PI)
+                  {
+                    last = add(best_q, rho);
+                    in_front[last] = 0;
+                    travelled += best;
+                    placed = true;
+                    if (rho == rn)
+                      rn = sample_radius(D, rng);
+                    break;
+                  }
+              }
+            if (!placed)
+              break;
           }
       }
     const std::uint32_t first_front = std::uint32_t(r.size());

@@ -113,8 +113,10 @@ namespace kolsky::grains
     write(file, "/bonds/class", d.bonds.klass, path);
     write(file, "/bonds/tensile_strength", d.bonds.tensile, path);
     write(file, "/bonds/cohesion", d.bonds.cohesion, path);
-    write_attr<std::uint8_t>(file, "shape", P.shape.kind == SpecimenShape::Kind::disc ? 0 : 1);
+    write_attr<std::uint8_t>(file, "shape", std::uint8_t(P.shape.kind)); // 0 disc, 1 rectangle, 2 flattened disc
     write_attr(file, "radius", P.shape.radius);
+    if (P.shape.kind == SpecimenShape::Kind::flattened_disc)
+      write_attr(file, "flat_x", P.shape.flat_x);
     write_attr(file, "width", P.shape.width);
     write_attr(file, "height", P.shape.height);
     write_attr(file, "thickness", d.thickness);
@@ -132,9 +134,14 @@ namespace kolsky::grains
       throw InputError(path + ": cannot open the specimen file");
     SpecimenData d;
     auto &P              = d.packing;
-    P.shape.kind         = read_attr<std::uint8_t>(file, "shape", path) == 0 ? SpecimenShape::Kind::disc
-                                                                               : SpecimenShape::Kind::rectangle;
+    const auto shape     = read_attr<std::uint8_t>(file, "shape", path);
+    if (shape > 2)
+      throw InputError(path + ": unknown specimen shape code " + std::to_string(shape) +
+                       " (expected 0 disc, 1 rectangle, 2 flattened disc); was the file written by a newer kolsky?");
+    P.shape.kind         = SpecimenShape::Kind(shape);
     P.shape.radius       = read_attr<double>(file, "radius", path);
+    if (P.shape.kind == SpecimenShape::Kind::flattened_disc)
+      P.shape.flat_x = read_attr<double>(file, "flat_x", path);
     P.shape.width        = read_attr<double>(file, "width", path);
     P.shape.height       = read_attr<double>(file, "height", path);
     d.thickness          = read_attr<double>(file, "thickness", path);

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 namespace kolsky::scenes
@@ -110,9 +111,11 @@ namespace kolsky::scenes
                       "directly through a penalty contact (a calibration run).");
           prm.declare("File", "", Anything(), "The specimen file for Source = file, relative to this file.");
           prm.declare("Flattening angle", "0", Double(0, 30),
-                      "Loading angle 2 alpha of a flattened Brazilian disc (Wang et al.): the disc is cut by two flats "
-                      "normal to the loading axis, each subtending 2 alpha, so the bars load it over a flat of width "
-                      "D sin(alpha) instead of a line; degrees, 0 keeps the full disc. The reported stress stays "
+                      "Loading angle 2 alpha of a flattened Brazilian disc (Wang et al.): two flats normal to the "
+                      "loading axis, each subtending 2 alpha, so the bars load the disc over a flat 2 R sin(alpha) "
+                      "wide instead of a line; degrees, 0 keeps the full disc. Source = build packs the flattened "
+                      "outline, with its rim row of particles along each flat; Source = file cuts the loaded disc "
+                      "at the flats, which leaves them rough at the particle scale. The reported stress stays "
                       "2 P / (pi D t).");
         }
         SpecimenRecipe::declare(prm);
@@ -192,6 +195,8 @@ namespace kolsky::scenes
           flattening_ = prm.get_double("Flattening angle");
         }
         recipe_.parse(prm);
+        if (flattening_ > 0 && source_ == "build")
+          recipe_.flatten(flattening_);
         {
           auto s = prm.subsection("Interface");
           wall_modulus_ = prm.get_positive("Wall modulus");
@@ -275,9 +280,10 @@ namespace kolsky::scenes
         }
       else
         data = recipe_.build(ctx);
-      if (flattening_ > 0)
+      if (flattening_ > 0 && source_ == "file")
         {
-          // Cut the flats: keep the particles wholly inside |x| <= R cos(alpha).
+          // A loaded disc is cut at the flats: keep the particles wholly
+          // inside |x| <= R cos(alpha). (A built one was packed to the flats.)
           double radius = 0;
           for (std::size_t i = 0; i < data.packing.size(); ++i)
             radius = std::max(radius, data.packing.centres[i].norm() + data.packing.radii[i]);
@@ -431,31 +437,41 @@ namespace kolsky::scenes
           wall_out = face(x_max, transmitted_.diameter, "transmitted face");
           if (flattening_ > 0)
             {
-              // A flat cut through whole particles is rough at their scale: a
-              // face rests on the one particle that stands out most. The disc
-              // packing's rim layer follows the circle, so at the flat's
-              // corners it reaches the cut plane and stands out: the load then
-              // enters off the axis through a single hinge-like particle.
-              std::size_t touch_in = 0, touch_out = 0;
-              for (std::size_t i = 1; i < p.size(); ++i)
-                {
-                  if (p.x[i] - p.radius[i] < p.x[touch_in] - p.radius[touch_in])
-                    touch_in = i;
-                  if (p.x[i] + p.radius[i] > p.x[touch_out] + p.radius[touch_out])
-                    touch_out = i;
-                }
+              // Which particles each face rests on. A packed flat is a row
+              // whose every disc touches the flat plane, so the face bears on
+              // the whole flat at once; a flat cut through a loaded disc is
+              // rough at the particle scale, and the face rests on the few
+              // that stand out, often at a corner where the disc's rim layer
+              // reaches the cut: the load then enters off the axis.
+              double r_min = INFINITY;
+              for (std::size_t i = 0; i < p.size(); ++i)
+                r_min = std::min(r_min, p.radius[i]);
+              const double touch_tolerance = 1e-3 * r_min; // a 1e-3 r_min overlap carries ~1e-3 of a contact's strength
               const double flat_half_width = 0.5 * diameter * std::sin(0.5 * flattening_ * M_PI / 180);
-              for (const auto &[name, i] : {std::pair{"incident", touch_in}, std::pair{"transmitted", touch_out}})
+              for (const double side : {-1.0, 1.0})
                 {
-                  const double y = p.y[i] - disc_centre.y;
-                  S.set(std::string("specimen.") + name + "_face_touch_y_m", y);
-                  if (std::abs(y) > 0.5 * flat_half_width)
-                    std::cout << "shpb: warning: the " << name << " face first touches the flat at y = " << y * 1e3
-                              << " mm, in the outer half of its "
-                              << flat_half_width * 1e3 << " mm half-width: the flats are cut through a disc packing "
-                              << "whose rim layer stands out at their corners, so the load enters off the axis through "
-                              << "one particle; the flattened-disc results are not those of a machined flat"
-                              << std::endl;
+                  const std::string name = side < 0 ? "incident" : "transmitted";
+                  const double plane = side < 0 ? x_min : x_max;
+                  std::size_t touching = 0;
+                  double y_lo = INFINITY, y_hi = -INFINITY;
+                  for (std::size_t i = 0; i < p.size(); ++i)
+                    if (std::abs(p.x[i] + side * p.radius[i] - plane) <= touch_tolerance)
+                      {
+                        ++touching;
+                        y_lo = std::min(y_lo, p.y[i] - disc_centre.y);
+                        y_hi = std::max(y_hi, p.y[i] - disc_centre.y);
+                      }
+                  const double span = y_hi - y_lo;
+                  S.set("specimen." + name + "_face_particles", touching);
+                  S.set("specimen." + name + "_face_contact_span_m", span);
+                  S.set("specimen." + name + "_face_contact_centre_y_m", 0.5 * (y_lo + y_hi));
+                  if (span < flat_half_width)
+                    std::cout << "shpb: warning: the " << name << " face rests on " << touching
+                              << " particle(s) spanning " << span * 1e3 << " mm of its " << 2e3 * flat_half_width
+                              << " mm flat (at y = " << 0.5e3 * (y_lo + y_hi)
+                              << " mm): the flat is rough at the particle scale (a loaded disc cut at the flats), "
+                              << "so the load enters through a few particles, not the flat; build the specimen "
+                              << "(Specimen source/Source = build) to pack the flats" << std::endl;
                 }
             }
           for (const double x : gauges_.specimen_positions)
@@ -511,7 +527,15 @@ namespace kolsky::scenes
       S.set("time_step.bars_s", dt_bars);
       S.set("time.incident_front_at_specimen_s", t_arrival);
       S.set("time.end_s", t_end);
-      std::cout << "shpb: " << (with_specimen ? std::to_string(model->particles().size()) + " particles" : "no specimen")
+      std::string specimen_counts = "no specimen";
+      if (with_specimen)
+        {
+          const auto &grain = model->particles().grain;
+          const std::set<std::uint32_t> grains(grain.begin(), grain.end());
+          specimen_counts = std::to_string(grain.size()) + " particles in " + std::to_string(grains.size()) +
+                            " grains (paper 68,693 in 2,052)";
+        }
+      std::cout << "shpb: " << specimen_counts
                 << "; bar step " << dt_bars << " s, coupled step " << dt_coupled << " s; front reaches the specimen at "
                 << t_arrival * 1e6 << " us; end " << t_end * 1e6 << " us" << std::endl;
 
@@ -966,6 +990,8 @@ namespace kolsky::scenes
       S.set("paper_test1.strain_rate_per_s", 9.0);
       S.set("paper_test1.equilibrium_window_xi_s", std::vector<double>{50e-6, 106e-6});
       S.set("paper_test1.crack_velocity_m_per_s", 1136.0);
+      S.set("paper_test1.particles", 68693);
+      S.set("paper_test1.grains", 2052);
       S.set("fields.particle_snapshots", std::size_t(snapshot));
       S.set("wall_time_s.specimen_build", build_seconds);
       S.set("wall_time_s.dem", dem_seconds);

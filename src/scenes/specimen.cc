@@ -448,6 +448,14 @@ namespace kolsky::scenes
   SpecimenRecipe::~SpecimenRecipe() = default;
   void SpecimenRecipe::declare(core::ParameterSet &prm) { Impl::declare(prm); }
   void SpecimenRecipe::parse(const core::ParameterSet &prm) { impl_->parse(prm); }
+  void SpecimenRecipe::flatten(double loading_angle_deg)
+  {
+    auto &shape = impl_->pack_.shape;
+    if (shape.kind != grains::SpecimenShape::Kind::disc)
+      throw InputError("Specimen source/Flattening angle: a flattened Brazilian disc is cut from a disc; set "
+                       "Specimen/Shape = disc or Flattening angle = 0");
+    shape = grains::SpecimenShape::flattened(shape.radius, loading_angle_deg);
+  }
   grains::SpecimenData SpecimenRecipe::build(RunContext &ctx) const { return impl_->build(ctx); }
   const dem::ContactParameters &SpecimenRecipe::contact_parameters() const { return impl_->params_; }
   double SpecimenRecipe::thickness() const { return impl_->thickness_; }

@@ -9,18 +9,27 @@
 namespace kolsky::grains
 {
   /// The outline a specimen is cut to. Discs are centred at the origin; a
-  /// rectangle spans [-width/2, width/2] x [-height/2, height/2].
+  /// rectangle spans [-width/2, width/2] x [-height/2, height/2]; a flattened
+  /// disc (Wang et al.'s flattened Brazilian disc) is the disc cut by two flats
+  /// x = +-flat_x normal to the loading axis x.
   struct SpecimenShape
   {
-    enum class Kind
+    enum class Kind : std::uint8_t // the codes specimen files store
     {
-      disc,
-      rectangle
+      disc           = 0,
+      rectangle      = 1,
+      flattened_disc = 2
     };
     Kind kind = Kind::disc;
-    double radius = 0.025; ///< m (disc)
+    double radius = 0.025; ///< m (disc, flattened disc)
     double width  = 0.05;  ///< m (rectangle)
     double height = 0.05;  ///< m (rectangle)
+    double flat_x = 0.025; ///< m (flattened disc): distance of each flat from the centre, at most radius
+
+    /// The flattened disc of loading angle 2 alpha: each flat subtends 2 alpha
+    /// at the centre, so it lies at R cos(alpha) and is 2 R sin(alpha) wide.
+    static SpecimenShape flattened(double radius, double loading_angle_deg);
+    bool is_disc_like() const { return kind != Kind::rectangle; }
 
     double area() const;
     /// Whether a particle of radius r at p lies wholly inside.
@@ -63,7 +72,9 @@ namespace kolsky::grains
     /// distribution somewhat towards r_min (reported by the statistics).
     bool pocket_filling = true;
     /// Lay a row of discs along the boundary of a disc specimen before the
-    /// front grows out to it: a smooth rim for the loading contacts. (Not for
+    /// front grows out to it: a smooth rim for the loading contacts. For a
+    /// flattened disc the row follows the arcs and the flats, so each flat is
+    /// a straight row every disc of which touches the flat plane. (Not for
     /// rectangles: rows along straight walls would align the fabric with them.)
     bool boundary_layer = true;
     /// Overlap-removal sweeps after the constructive stage (upper bound).

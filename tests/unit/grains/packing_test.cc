@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -136,4 +137,60 @@ TEST(Packing, FabricOfKnownArrangements)
   s         = packing_statistics(o, 0, 10e9, 0.01);
   EXPECT_NEAR(s.max_overlap, 1e-6, 1e-15);
   EXPECT_NEAR(s.max_overlap_force, 2 * 0.001 * 0.01 * 10e9 / 0.003 * 1e-6, 1e-6);
+}
+
+// A flattened Brazilian disc (loading angle 2 alpha = 20 deg) packed to its
+// own outline: dense and inside, and each flat a row of particles that all
+// touch the flat plane, so a face laid on it bears on the whole flat at once.
+TEST(Packing, FlattenedDiscFlatsAreRows)
+{
+  PackingParameters P;
+  P.shape = SpecimenShape::flattened(0.010, 20);
+  P.radii.r_min = 0.1e-3;
+  P.radii.r_max = 0.166e-3;
+  P.radii.mean  = 0.133e-3;
+  P.radii.std   = 0.025e-3;
+  P.seed        = 3;
+  const double alpha = 10 * M_PI / 180;
+  EXPECT_NEAR(P.shape.flat_x, 0.010 * std::cos(alpha), 1e-15);
+  // The outline's area against a Monte Carlo count on a 2000 x 2000 grid.
+  {
+    const int n = 2000;
+    long inside = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        inside += P.shape.holds({-0.010 + 0.020 * (i + 0.5) / n, -0.010 + 0.020 * (j + 0.5) / n}, 0);
+    EXPECT_NEAR(P.shape.area(), 4e-4 * double(inside) / (double(n) * n), 1.5e-4 * P.shape.area());
+  }
+  const Built b = build(P), again = build(P);
+  ASSERT_EQ(b.packing.size(), again.packing.size());
+  EXPECT_EQ(b.packing.centres, again.packing.centres);
+  check_geometry(b.packing, P.radii);
+  const auto s = packing_statistics(b.packing, 1e-3 * P.radii.r_min, 95e9, 0.015);
+  EXPECT_GE(s.area_fraction, 0.80);
+  EXPECT_LE(s.max_overlap, P.overlap_tolerance * P.radii.r_min);
+  const double half_width = 0.010 * std::sin(alpha); // 1.74 mm
+  for (const double side : {-1.0, 1.0})
+    {
+      std::vector<double> touching_y;
+      for (std::size_t i = 0; i < b.packing.size(); ++i)
+        if (std::abs(side * b.packing.centres[i].x() + b.packing.radii[i] - P.shape.flat_x) < 1e-9 * P.radii.r_min)
+          touching_y.push_back(b.packing.centres[i].y());
+      std::sort(touching_y.begin(), touching_y.end());
+      ASSERT_FALSE(touching_y.empty());
+      std::cout << "flat " << side << ": " << touching_y.size() << " particles touch, y from "
+                << touching_y.front() * 1e3 << " to " << touching_y.back() * 1e3 << " mm\n";
+      // The arc row stops where its next disc would cross the flat, so the
+      // first flat disc lies within one diameter of the spot where a disc
+      // touches both arc and flat (y_c, just inside the corner); and the row
+      // leaves no gap wider than one diameter.
+      const double rho = P.radii.r_max;
+      const double y_c = std::sqrt(std::pow(0.010 - rho, 2) - std::pow(P.shape.flat_x - rho, 2));
+      EXPECT_LT(touching_y.front(), -y_c + 2 * P.radii.r_max);
+      EXPECT_GT(touching_y.back(), y_c - 2 * P.radii.r_max);
+      for (std::size_t k = 1; k < touching_y.size(); ++k)
+        EXPECT_LE(touching_y[k] - touching_y[k - 1], 2 * P.radii.r_max * (1 + 1e-9));
+      // Contiguous: about the flat's width over the mean diameter.
+      EXPECT_GT(double(touching_y.size()), 2 * half_width / (2 * P.radii.r_max));
+    }
 }
