@@ -29,8 +29,8 @@ from kolsky_examples import find_kolsky  # noqa: E402
 MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 UNBREAKABLE = ['Minerals/Tensile strengths=1e12, 1e12, 1e12, 1e12', 'Minerals/Cohesions=1e12, 1e12, 1e12, 1e12',
                'Intergranular/Tensile strength=1e12', 'Intergranular/Cohesion=1e12', 'Pulse/Amplitude=40e6',
-               # Gauges of 6 mm radius hold 15-20 grains; a 2 mm one (the main job's) holds two or three and
-               # reads the local minerals, 30 % either way. Four places, four stress states.
+               # Gauges of 6 mm radius hold about 120 grains; a 2 mm one (the main job's) holds about 13 and
+               # reads the local minerals more. Four places, four stress states.
                'Gauges/Specimen gauge positions=0, 0.0125, -0.0125, 0.004', 'Gauges/Specimen gauge radius=6e-3']
 
 
@@ -46,7 +46,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--kolsky')
     ap.add_argument('--out', default=os.path.join(HERE, 'output'))
-    ap.add_argument('--moduli', default='0.2e9,2.5e9,5e9,10e9,30e9')
+    ap.add_argument('--moduli', default='0.2e9,8e9,10e9,12e9,15e9,20e9,30e9')
     ap.add_argument('--report-only', action='store_true')
     args = ap.parse_args()
     try:

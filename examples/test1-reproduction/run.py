@@ -24,7 +24,7 @@ MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 STIFF_IG = ['Intergranular/Linear modulus=30e9', 'Intergranular/Bond modulus=30e9']
 # IG moduli that give the unbreakable main-job disc the granite's E = 42.3 GPa
 # (examples/disc-elasticity).
-CALIBRATED_IG = ['Intergranular/Linear modulus=@CAL@', 'Intergranular/Bond modulus=@CAL@']
+CALIBRATED_IG = ['Intergranular/Linear modulus=10e9', 'Intergranular/Bond modulus=10e9']
 FLAT20 = ['Specimen source/Flattening angle=20']
 # The radius law centred in [R_min, R_max] and Table 3's grain sizes as printed.
 CENTRED = ['Specimen/Radius mean=0.1064e-3', 'Specimen/Radius std=0.02e-3',
@@ -36,7 +36,7 @@ CASES = {
     'table3-centred': ('the radius law centred in its window and Table 3\'s grain sizes as printed (46,000 particles, '
                        '975 grains)', CENTRED),
     'table3-40MPa': ('Table 3, incident amplitude 40 MPa', ['Pulse/Amplitude=40e6']),
-    'igcal': ('IG moduli @CALGPA@ GPa, calibrated so that the disc\'s E is the granite\'s 42.3 GPa '
+    'igcal': ('IG moduli 10 GPa, calibrated so that the disc\'s E is the granite\'s 42.3 GPa '
               '(examples/disc-elasticity)', CALIBRATED_IG),
     'igcal-flat20': ('calibrated IG moduli and a flattened disc, loading angle 2 alpha = 20 deg', CALIBRATED_IG + FLAT20),
     'ig30': ('IG bond and linear moduli 30 GPa instead of 0.2 GPa', STIFF_IG),

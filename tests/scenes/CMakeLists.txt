@@ -33,3 +33,12 @@ if(dem_lattice IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_SOURCE_DIR}/kill_dem_lattice.prm ${CMAKE_CURRENT_BINARY_DIR}/killed)
   set_tests_properties(scene.killed_run_keeps_its_results PROPERTIES TIMEOUT 400)
 endif()
+
+# A saved specimen loaded by the shpb scene is the one it builds; a loaded
+# disc is cut at its flats.
+if(shpb IN_LIST KOLSKY_SCENES AND specimen IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.specimen_file_round_trip
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/specimen_file_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/shpb_splitting.prm ${CMAKE_CURRENT_BINARY_DIR}/specimen_file)
+  set_tests_properties(scene.specimen_file_round_trip PROPERTIES TIMEOUT 600)
+endif()

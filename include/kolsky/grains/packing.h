@@ -100,13 +100,15 @@ namespace kolsky::grains
   /// is tangent to the pair, and where it would overlap a front disc the
   /// front is closed over the discs between. A pocket too small for the drawn
   /// radius takes the largest disc in [r_min, drawn) that fits. A disc
-  /// specimen first gets a rim row touching its wall; at the wall the front
-  /// continues along it. Then a pass fills remaining pockets (tangent to two
-  /// discs, or a disc and the wall), and Gauss-Seidel sweeps of pairwise
-  /// overlap removal relax whatever overlap is left. Same parameters and
-  /// seed, same packing. Measured, 50 mm disc, defaults, seeds 1-4: 46,050 to
-  /// 46,200 particles, area fraction 0.8205-0.8207 (0.824 inside r = 20 mm),
-  /// Z = 4.1, fabric anisotropy below 0.01, about 1 s.
+  /// specimen (plain or flattened) first gets a rim row touching its wall; at
+  /// the wall the front continues along it. Then a pass fills remaining
+  /// pockets (tangent to two discs, or a disc and the wall), and Gauss-Seidel
+  /// sweeps of pairwise overlap removal relax whatever overlap is left. Same
+  /// parameters and seed, same packing. Measured, 50 mm disc, defaults, seeds
+  /// 1-4: 46,050 to 46,200 particles, area fraction 0.8205-0.8207 (0.824
+  /// inside r = 20 mm), Z = 4.1, fabric anisotropy below 0.01, about 1 s. With
+  /// the law centred on R_min (mean 0.08 mm, std 0.008 mm; the main job's):
+  /// 68,225 particles at area fraction 0.816.
   Packing build_packing(const PackingParameters &parameters);
 
   /// Pairs (i < j) whose surface gap is at most `gap` (m); negative gap = overlap.
