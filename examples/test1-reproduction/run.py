@@ -31,14 +31,17 @@ CENTRED = ['Specimen/Radius mean=0.1064e-3', 'Specimen/Radius std=0.02e-3',
            'Minerals/Mean grain sizes=1.43e-3, 2.42e-3, 0.98e-3, 1.17e-3']
 # name -> (what changes, --set overrides on top of the main job)
 CASES = {
-    'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), the paper\'s particle and grain '
-               'counts, 150 MPa smooth ramp', []),
+    'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), the paper\'s force-only bond '
+               'stresses (Beta = 0), the paper\'s particle and grain counts, 150 MPa smooth ramp', []),
+    'table3-beta1': ('bond stresses with the bending moment (Beta = 1, the code\'s default)', ['Intergranular/Beta=1']),
     'table3-centred': ('the radius law centred in its window and Table 3\'s grain sizes as printed (46,000 particles, '
                        '975 grains)', CENTRED),
     'table3-40MPa': ('Table 3, incident amplitude 40 MPa', ['Pulse/Amplitude=40e6']),
     'igcal': ('IG moduli 10 GPa, calibrated so that the disc\'s E is the granite\'s 42.3 GPa '
               '(examples/disc-elasticity)', CALIBRATED_IG),
     'igcal-flat20': ('calibrated IG moduli and a flattened disc, loading angle 2 alpha = 20 deg', CALIBRATED_IG + FLAT20),
+    'igcal-flat20-beta1': ('calibrated IG moduli, the flattened disc and bond stresses with the bending moment',
+                           CALIBRATED_IG + FLAT20 + ['Intergranular/Beta=1']),
     'ig30': ('IG bond and linear moduli 30 GPa instead of 0.2 GPa', STIFF_IG),
     'ig30-flat20': ('IG moduli 30 GPa and a flattened disc, 2 alpha = 20 deg', STIFF_IG + FLAT20),
 }

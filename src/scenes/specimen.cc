@@ -143,7 +143,9 @@ namespace kolsky::scenes
           prm.declare("Cohesion std", "0", Double(0), "Pa.");
           prm.declare("Tensile strength", "23e6", Double(0), "Pa.");
           prm.declare("Tensile strength std", "0", Double(0), "Pa.");
-          prm.declare("Beta", "1.0", Double(0), "Weight of the bending moment in the bond stress (SPEC 2.3).");
+          prm.declare("Beta", "1.0", Double(0),
+                      "Weight of the bending moment in the bond stress of every bond, intergranular and "
+                      "transgranular (SPEC 2.3): 1 is PFC's parallel bond, 0 the paper's force-only eqs. 6-8.");
         }
       }
 
