@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
+
+#include <cstdint>
 #include <filesystem>
 
 using namespace kolsky::grains;
@@ -58,4 +61,46 @@ TEST(SpecimenFile, BadFile)
     {
       EXPECT_NE(std::string(e.what()).find("not an HDF5 file"), std::string::npos) << e.what();
     }
+}
+
+// A flattened disc keeps its shape through a file; a shape code this build
+// does not know (a newer file) is refused with a message, not misread.
+TEST(SpecimenFile, FlattenedShapeAndUnknownShapeCode)
+{
+  PackingParameters P;
+  P.shape = SpecimenShape::flattened(0.003, 20);
+  SpecimenData d;
+  d.packing = build_packing(P);
+  d.grains.minerals = {"quartz"};
+  d.grains.grain_mineral = {0};
+  d.grains.particle_grain.assign(d.packing.size(), 0);
+  d.mineral_density = {2650};
+  const auto path = (std::filesystem::temp_directory_path() / "kolsky_specimen_flat_test.h5").string();
+  save_specimen(path, d);
+  const SpecimenData e = load_specimen(path);
+  EXPECT_EQ(e.packing.shape.kind, SpecimenShape::Kind::flattened_disc);
+  EXPECT_EQ(e.packing.shape.flat_x, P.shape.flat_x);
+  EXPECT_EQ(e.packing.shape.radius, P.shape.radius);
+  EXPECT_DOUBLE_EQ(e.packing.shape.area(), P.shape.area());
+
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const hid_t attr = H5Aopen(file, "shape", H5P_DEFAULT);
+    ASSERT_GE(attr, 0);
+    const std::uint8_t unknown = 7;
+    ASSERT_GE(H5Awrite(attr, H5T_NATIVE_UINT8, &unknown), 0);
+    H5Aclose(attr);
+    H5Fclose(file);
+  }
+  try
+    {
+      load_specimen(path);
+      FAIL() << "no error";
+    }
+  catch (const kolsky::core::InputError &error)
+    {
+      EXPECT_NE(std::string(error.what()).find("unknown specimen shape code 7"), std::string::npos) << error.what();
+    }
+  std::filesystem::remove(path);
 }
