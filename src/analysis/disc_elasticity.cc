@@ -5,24 +5,17 @@
 
 namespace kolsky::analysis
 {
-  double axial_compression_ratio(double x, double diameter)
-  {
-    if (!(diameter > 0) || !(std::abs(x) < 0.5 * diameter))
-      throw std::invalid_argument("axial_compression_ratio: expected |x| < D/2 and D > 0");
-    return diameter * (2 / (diameter - 2 * x) + 2 / (diameter + 2 * x)) - 1;
-  }
-
   std::array<double, 3> disc_stress(double x, double y, double diameter)
   {
     // Load along x at (+-R, 0): the textbook field with the axes swapped.
-    // r1, r2: distances to the loads; in units of P / (pi t) first.
+    // In units of P / (pi t) first.
     const double R = 0.5 * diameter;
-    const double u1 = R - x, u2 = R + x; // distances along the load line
-    const double r1 = u1 * u1 + y * y, r2 = u2 * u2 + y * y;
-    const double r14 = r1 * r1, r24 = r2 * r2;
-    const double sxx = -2 * (u1 * u1 * u1 / r14 + u2 * u2 * u2 / r24 - 1 / (2 * R));
-    const double syy = -2 * (u1 * y * y / r14 + u2 * y * y / r24 - 1 / (2 * R));
-    const double sxy = 2 * (u1 * u1 * y / r14 - u2 * u2 * y / r24);
+    const double u1 = R - x, u2 = R + x; // distances to the loads along the load line
+    const double d1_sq = u1 * u1 + y * y, d2_sq = u2 * u2 + y * y; // squared distances to the loads
+    const double d1_4 = d1_sq * d1_sq, d2_4 = d2_sq * d2_sq;
+    const double sxx = -2 * (u1 * u1 * u1 / d1_4 + u2 * u2 * u2 / d2_4 - 1 / (2 * R));
+    const double syy = -2 * (u1 * y * y / d1_4 + u2 * y * y / d2_4 - 1 / (2 * R));
+    const double sxy = 2 * (u1 * u1 * y / d1_4 - u2 * u2 * y / d2_4);
     // sigma_t = 2 P / (pi D t) = P / (pi R t): divide the P / (pi t) units by 1 / R.
     return {{sxx * R, syy * R, sxy * R}};
   }

@@ -240,12 +240,13 @@ namespace kolsky::grains
     // and the one before. The front grows out to meet it, so the specimen's
     // edge is as dense as a wall row can be instead of the ragged layer a cut
     // would leave. These discs never join the front.
+    auto wall_disc = [&](const Eigen::Vector2d &p, double rho) {
+      const auto id = add(p, rho);
+      in_front[id] = 0;
+      return id;
+    };
     if (P.boundary_layer && P.shape.kind == SpecimenShape::Kind::disc)
       {
-        auto wall_disc = [&](const Eigen::Vector2d &p, double rho) {
-          const auto id = add(p, rho);
-          in_front[id] = 0;
-        };
         const double R = P.shape.radius * (1 - 1e-12); // inside despite rounding
         double theta = 0, first_r = sample_radius(D, rng), prev_r = first_r;
         wall_disc(Eigen::Vector2d(R - first_r, 0), first_r);
@@ -286,9 +287,7 @@ namespace kolsky::grains
           return ok;
         };
         const double r0 = sample_radius(D, rng);
-        add(Eigen::Vector2d(0, P.shape.radius * (1 - 1e-12) - r0), r0);
-        in_front[0] = 0;
-        std::uint32_t last = 0;
+        std::uint32_t last = wall_disc(Eigen::Vector2d(0, P.shape.radius * (1 - 1e-12) - r0), r0);
         double travelled = 0; // angle swept from the first disc, rad
         double rn = sample_radius(D, rng);
         while (true)
@@ -308,8 +307,7 @@ namespace kolsky::grains
                   }
                 if (best < INFINITY && travelled + best < 2 * M_PI)
                   {
-                    last = add(best_q, rho);
-                    in_front[last] = 0;
+                    last = wall_disc(best_q, rho);
                     travelled += best;
                     placed = true;
                     if (rho == rn)

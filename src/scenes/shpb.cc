@@ -19,7 +19,6 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <set>
 #include <sstream>
 
 namespace kolsky::scenes
@@ -266,6 +265,7 @@ namespace kolsky::scenes
       GaugeSettings gauges_;
       double sample_interval_ = 0.1e-6, dem_interval_ = 1e-6;
       double contact_zone_depth_ = 0.1, axial_band_half_width_ = 0.1; // fractions of D
+      std::size_t specimen_grains_ = 0; // of the specimen make_specimen built
       std::vector<double> snapshots_;
       analysis::ThreeWaveSetup setup_;
     };
@@ -280,26 +280,26 @@ namespace kolsky::scenes
         }
       else
         data = recipe_.build(ctx);
+      if (flattening_ > 0)
+        ctx.summary.set("specimen.flattening_angle_deg", flattening_);
       if (flattening_ > 0 && source_ == "file")
         {
           // A loaded disc is cut at the flats: keep the particles wholly
-          // inside |x| <= R cos(alpha). (A built one was packed to the flats.)
+          // inside the flattened outline of the disc they fill. (A built one
+          // was packed to the flats.)
           double radius = 0;
           for (std::size_t i = 0; i < data.packing.size(); ++i)
             radius = std::max(radius, data.packing.centres[i].norm() + data.packing.radii[i]);
-          const double cut = radius * std::cos(0.5 * flattening_ * M_PI / 180);
-          grains::Packing kept = data.packing;
-          kept.centres.clear();
-          kept.radii.clear();
+          grains::Packing kept;
+          kept.shape = grains::SpecimenShape::flattened(radius, flattening_);
           std::vector<std::uint32_t> grain_of;
           for (std::size_t i = 0; i < data.packing.size(); ++i)
-            if (std::abs(data.packing.centres[i].x()) + data.packing.radii[i] <= cut)
+            if (kept.shape.holds(data.packing.centres[i], data.packing.radii[i]))
               {
                 kept.centres.push_back(data.packing.centres[i]);
                 kept.radii.push_back(data.packing.radii[i]);
                 grain_of.push_back(data.grains.particle_grain[i]);
               }
-          ctx.summary.set("specimen.flattening_angle_deg", flattening_);
           ctx.summary.set("specimen.particles_cut_by_flats", data.packing.size() - kept.size());
           data.packing = std::move(kept);
           data.grains.particle_grain = std::move(grain_of);
@@ -313,7 +313,8 @@ namespace kolsky::scenes
       build_specimen_model(data, recipe_.contact_parameters(), *model);
       ctx.summary.set("specimen.particles", model->particles().size());
       ctx.summary.set("specimen.bonds", model->bond_count());
-      ctx.summary.set("specimen.grains", data.grains.grains());
+      specimen_grains_ = data.grains.grains();
+      ctx.summary.set("specimen.grains", specimen_grains_);
       ctx.summary.set("specimen.thickness_m", data.thickness);
       return model;
     }
@@ -527,15 +528,10 @@ namespace kolsky::scenes
       S.set("time_step.bars_s", dt_bars);
       S.set("time.incident_front_at_specimen_s", t_arrival);
       S.set("time.end_s", t_end);
-      std::string specimen_counts = "no specimen";
-      if (with_specimen)
-        {
-          const auto &grain = model->particles().grain;
-          const std::set<std::uint32_t> grains(grain.begin(), grain.end());
-          specimen_counts = std::to_string(grain.size()) + " particles in " + std::to_string(grains.size()) +
-                            " grains (paper 68,693 in 2,052)";
-        }
-      std::cout << "shpb: " << specimen_counts
+      std::cout << "shpb: "
+                << (with_specimen ? std::to_string(model->particles().size()) + " particles in " +
+                                      std::to_string(specimen_grains_) + " grains (paper 68,693 in 2,052)"
+                                  : "no specimen")
                 << "; bar step " << dt_bars << " s, coupled step " << dt_coupled << " s; front reaches the specimen at "
                 << t_arrival * 1e6 << " us; end " << t_end * 1e6 << " us" << std::endl;
 
@@ -801,8 +797,8 @@ namespace kolsky::scenes
               ct.push_back(c.time + t_wake - t_arrival);
               cr.push_back(c.radius);
               cl.push_back(c.width);
-              distances.push_back(std::hypot(c.x, c.y));
               points.push_back({ct.back(), c.x - disc_centre.x, c.y - disc_centre.y, c.shear});
+              distances.push_back(std::hypot(points.back().x, points.back().y));
               if (!c.shear)
                 hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
               if (ct.back() < first)
@@ -838,7 +834,7 @@ namespace kolsky::scenes
                 }
               // Macro crack: the tensile cracks' spread across the loading axis.
               double sum_y2 = 0, n_t = 0;
-              for (const auto &c : cracks)
+              for (const auto &c : points)
                 if (!c.shear)
                   sum_y2 += c.y * c.y, n_t += 1;
               S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);

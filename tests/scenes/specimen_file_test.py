@@ -55,7 +55,7 @@ def main():
         if not ok:
             failures.append(name)
 
-    made, _ = run(kolsky, specimen_prm, os.path.join(workdir, 'made'))
+    run(kolsky, specimen_prm, os.path.join(workdir, 'made'))
     specimen_file = os.path.join(workdir, 'made', 'specimen.h5')
     check('specimen file written', os.path.isfile(specimen_file), specimen_file)
 
@@ -79,7 +79,9 @@ def main():
                       ['Specimen source/Source=file', 'Specimen source/File=' + specimen_file,
                        'Specimen source/Flattening angle=20'])
     radius = 0.5 * built['specimen']['diameter_m']
-    r_max = 0.2e-3 * 1.66  # the splitting test's Minimum radius times the default Radius ratio
+    r_min = float(re.search(r'set Minimum radius\s*=\s*(\S+)', recipe).group(1))
+    ratio = re.search(r'set Radius ratio\s*=\s*(\S+)', recipe)
+    r_max = r_min * (float(ratio.group(1)) if ratio else 1.66)  # 1.66: the Radius ratio default
     limit = 2 * radius * math.cos(math.radians(10))
     between = cut['specimen']['distance_between_faces_m']
     check('particles cut by the flats', cut['specimen']['particles_cut_by_flats'] > 0,

@@ -7,13 +7,6 @@
 
 namespace kolsky::analysis
 {
-  /// -sigma_xx / sigma_t at x on the loaded diameter of a disc of diameter D
-  /// under two opposite point loads along x (Hondros, Frocht): the transverse
-  /// stress there is the uniform tension sigma_t = 2 P / (pi D t), the axial
-  /// one the compression s sigma_t with s = D (2/(D - 2x) + 2/(D + 2x)) - 1
-  /// (3 at the centre).
-  double axial_compression_ratio(double x, double diameter);
-
   /// The stress of a disc of diameter D under two opposite point loads along
   /// x at (+-D/2, 0) (Flamant's solution for each load plus a uniform
   /// tension), in units of sigma_t = 2 P / (pi D t): {sigma_xx, sigma_yy,
@@ -22,7 +15,7 @@ namespace kolsky::analysis
 
   /// The mean of that stress over a gauge circle of radius r at (x, y), by
   /// quadrature: {p, q} with mean sigma_yy = p sigma_t and mean sigma_xx =
-  /// -q sigma_t. A small gauge on the axis gives {1, axial_compression_ratio}.
+  /// -q sigma_t. A small gauge at x on the axis gives {1, D (2/(D - 2x) + 2/(D + 2x)) - 1}.
   std::array<double, 2> gauge_stress_ratios(double x, double y, double radius, double diameter);
 
   /// The elastic constants of a disc from a strain gauge whose mean stress is

@@ -4,11 +4,24 @@
 
 #include <array>
 #include <cmath>
-#include <utility>
 #include <random>
+#include <utility>
 #include <stdexcept>
 
 using namespace kolsky::analysis;
+
+namespace
+{
+  /// The closed form on the loaded diameter, independent of the field: -sigma_xx
+  /// / sigma_t at x for two opposite point loads along x (Hondros, Frocht) is
+  /// D (2/(D - 2x) + 2/(D + 2x)) - 1, 3 at the centre.
+  double axial_compression_ratio(double x, double diameter)
+  {
+    if (!(diameter > 0) || !(std::abs(x) < 0.5 * diameter))
+      throw std::invalid_argument("axial_compression_ratio: expected |x| < D/2 and D > 0");
+    return diameter * (2 / (diameter - 2 * x) + 2 / (diameter + 2 * x)) - 1;
+  }
+} // namespace
 
 TEST(DiscElasticity, CompressionRatioIsThreeAtTheCentre)
 {
