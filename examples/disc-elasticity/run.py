@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The granite disc's elastic constants against its grain-boundary moduli.
 
-Runs the main job's disc (params/shpb-granite-test1.prm) made unbreakable,
+Runs the main job's disc (params/shpb-granite-test1.prm), plain and made unbreakable,
 for several intergranular (IG) bond and linear moduli, and reads E and nu
 from the centre gauge SG1: the loading in equilibrium is fitted to the static
 disc solution, eps_yy = (p + nu q) sigma_t / E and eps_xx = -(q + nu p)
@@ -29,6 +29,8 @@ from kolsky_examples import find_kolsky  # noqa: E402
 MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 UNBREAKABLE = ['Minerals/Tensile strengths=1e12, 1e12, 1e12, 1e12', 'Minerals/Cohesions=1e12, 1e12, 1e12, 1e12',
                'Intergranular/Tensile strength=1e12', 'Intergranular/Cohesion=1e12', 'Pulse/Amplitude=40e6',
+               # The plain disc the point-load solution describes (the main job flattens it).
+               'Specimen source/Flattening angle=0',
                # Gauges of 6 mm radius hold about 120 grains; a 2 mm one (the main job's) holds about 13 and
                # reads the local minerals more. Four places, four stress states.
                'Gauges/Specimen gauge positions=0, 0.0125, -0.0125, 0.004', 'Gauges/Specimen gauge radius=6e-3']
@@ -39,7 +41,7 @@ def loading(modulus):
     0.2 GPa disc in about 60 us, so its ramp is 500 us long."""
     if modulus < 1e9:
         return ['Pulse/Rise=500e-6', 'Integration/Specimen time=450e-6']
-    return ['Integration/Specimen time=150e-6']
+    return ['Pulse/Rise=100e-6', 'Integration/Specimen time=150e-6']
 
 
 def main():

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The paper's Test 1, figure by figure: runs the main job
-(params/shpb-granite-test1.prm, Table 3 as printed) and variants that change
-one cause at a time, then sets every case beside the paper.
+(params/shpb-granite-test1.prm, Table 3 calibrated to the granite's E and
+static Brazilian strength, flattened disc) and variants that undo one choice
+at a time, then sets every case beside the paper.
 
 usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--cases a,b,...] [--threads N]
                                [--report-only]
@@ -13,56 +14,39 @@ from runs already in FOLDER/runs.
 import argparse
 import json
 import os
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..'))
-from kolsky_examples import find_kolsky, pyplot  # noqa: E402
+from kolsky_examples import TABLE3_STRENGTHS, find_kolsky, pyplot, run_kolsky  # noqa: E402
 MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 
-STIFF_IG = ['Intergranular/Linear modulus=30e9', 'Intergranular/Bond modulus=30e9']
-# IG moduli that give the unbreakable main-job disc the granite's E = 42.3 GPa
-# (examples/disc-elasticity).
-CALIBRATED_IG = ['Intergranular/Linear modulus=10e9', 'Intergranular/Bond modulus=10e9']
-FLAT20 = ['Specimen source/Flattening angle=20']
-# The radius law centred in [R_min, R_max] and Table 3's grain sizes as printed.
-CENTRED = ['Specimen/Radius mean=0.1064e-3', 'Specimen/Radius std=0.02e-3',
-           'Minerals/Mean grain sizes=1.43e-3, 2.42e-3, 0.98e-3, 1.17e-3']
+# Table 3 as printed (the code's defaults): its IG moduli, which the main job
+# calibrates, and the old main job's pulse and plain disc.
+TABLE3_IG_MODULI = ['Intergranular/Linear modulus=0.2e9', 'Intergranular/Bond modulus=0.2e9']
+PLAIN = ['Specimen source/Flattening angle=0']
+RAMP_150 = ['Pulse/Amplitude=150e6', 'Pulse/Rise=100e-6']
 # name -> (what changes, --set overrides on top of the main job)
 CASES = {
-    'table3': ('the main job as it stands: Table 3 as printed (IG moduli 0.2 GPa), the paper\'s force-only bond '
-               'stresses (Beta = 0), the paper\'s particle and grain counts, 150 MPa smooth ramp', []),
-    'table3-beta1': ('bond stresses with the bending moment (Beta = 1, the code\'s default)', ['Intergranular/Beta=1']),
-    'table3-centred': ('the radius law centred in its window and Table 3\'s grain sizes as printed (46,000 particles, '
-                       '975 grains)', CENTRED),
-    'table3-40MPa': ('Table 3, incident amplitude 40 MPa', ['Pulse/Amplitude=40e6']),
-    'igcal': ('IG moduli 10 GPa, calibrated so that the disc\'s E is the granite\'s 42.3 GPa '
-              '(examples/disc-elasticity)', CALIBRATED_IG),
-    'igcal-flat20': ('calibrated IG moduli and a flattened disc, loading angle 2 alpha = 20 deg', CALIBRATED_IG + FLAT20),
-    'igcal-flat20-beta1': ('calibrated IG moduli, the flattened disc and bond stresses with the bending moment',
-                           CALIBRATED_IG + FLAT20 + ['Intergranular/Beta=1']),
-    'ig30': ('IG bond and linear moduli 30 GPa instead of 0.2 GPa', STIFF_IG),
-    'ig30-flat20': ('IG moduli 30 GPa and a flattened disc, 2 alpha = 20 deg', STIFF_IG + FLAT20),
+    'main': ('the main job: Table 3 with IG moduli (10 GPa) and bond strengths (x 1.556) calibrated to the '
+             'granite\'s E = 42.3 GPa and static Brazilian strength 13.3 MPa, the paper\'s force-only bond '
+             'stresses (Beta = 0), a flattened disc (2 alpha = 20 deg), smooth ramp of 100 MPa rising in 70 us', []),
+    'main-seed2': ('the main job with packing, grains and strengths drawn from seed 2', ['Specimen/Seed=2']),
+    'main-plain': ('the paper\'s plain disc, loaded on a line', PLAIN),
+    'main-plain-450MPa': ('the plain disc under a 450 MPa ramp', PLAIN + ['Pulse/Amplitude=450e6']),
+    'main-beta1': ('bond stresses with the bending moment (Beta = 1, the code\'s default, PFC\'s parallel bond)',
+                   ['Intergranular/Beta=1']),
+    'main-table3-strengths': ('Table 3\'s bond strengths as printed (static Brazilian strength 8.63 MPa)',
+                              TABLE3_STRENGTHS),
+    'table3': ('Table 3 as printed (IG moduli 0.2 GPa, E = 2.9 GPa, and its strengths), the plain disc, 150 MPa '
+               'ramp rising in 100 us: the main job of earlier versions', TABLE3_IG_MODULI + TABLE3_STRENGTHS +
+               PLAIN + RAMP_150),
 }
 
 PAPER = {'particles': 68693, 'grains': 2052, 'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'strain_rate_s': 9.0,
          'xi_window_us': '50-106', 'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
          'tg_tension_share': '0.25 static, 0.46 at 12.5 /s',
          'splitting_start_x_mm': 'near 0 ("initiated from the middle part")'}
-
-
-def run_case(kolsky, folder, overrides, threads):
-    command = [kolsky, MAIN_JOB, '--set', 'Output/Folder=' + folder]
-    if threads:
-        command += ['--set', 'Threads=%d' % threads]
-    for o in overrides:
-        command += ['--set', o]
-    print('run.py:', ' '.join(command), flush=True)
-    result = subprocess.run(command, capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit('run.py: %s failed (exit %d):\n%s%s' % (' '.join(command), result.returncode, result.stdout,
-                                                       result.stderr))
 
 
 def disc_transit(folder):
@@ -161,7 +145,7 @@ def main():
     for n in names:
         folder = os.path.join(args.out, 'runs', n)
         if not args.report_only:
-            run_case(kolsky, folder, CASES[n][1], args.threads)
+            run_kolsky(kolsky, MAIN_JOB, folder, CASES[n][1], args.threads)
         if os.path.exists(os.path.join(folder, 'summary.json')):
             rows.append(collect(folder, n, CASES[n][0]))
     os.makedirs(args.out, exist_ok=True)

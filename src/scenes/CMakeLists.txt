@@ -26,6 +26,7 @@ set(KOLSKY_SCENES "" CACHE INTERNAL "")
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenes.cmake)
 
 list(REMOVE_DUPLICATES scene_modules)
+list(REMOVE_DUPLICATES scene_sources)
 kolsky_add_module(NAME scenes SOURCES ${scene_sources} DEPENDS ${scene_modules})
 target_compile_definitions(kolsky_scenes PRIVATE ${scene_definitions})
 add_dependencies(kolsky_scenes kolsky_version_header)

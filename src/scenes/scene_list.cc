@@ -14,6 +14,9 @@
 #if KOLSKY_HAVE_SCENE_shpb
 #  include <kolsky/scenes/shpb.h>
 #endif
+#if KOLSKY_HAVE_SCENE_brazilian
+#  include <kolsky/scenes/brazilian.h>
+#endif
 #if KOLSKY_HAVE_SCENE_analyze_shpb
 #  include <kolsky/scenes/analyze_shpb.h>
 #endif
@@ -25,6 +28,10 @@ namespace kolsky::scenes
     static const std::vector<SceneInfo> scenes = {
 #if KOLSKY_HAVE_SCENE_shpb
       {"shpb", "split Hopkinson pressure bar: FEM bars coupled to the grain-based DEM disc", make_shpb_scene},
+#endif
+#if KOLSKY_HAVE_SCENE_brazilian
+      {"brazilian", "static Brazilian test: the grain-based disc between platens, quasi-static (no bars)",
+       make_brazilian_scene},
 #endif
 #if KOLSKY_HAVE_SCENE_bar_wave
       {"bar_wave", "one FEM bar, a stress pulse and gauges, checked against the theory of its model",

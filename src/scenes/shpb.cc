@@ -12,6 +12,7 @@
 #include <kolsky/fem/striker.h>
 #include <kolsky/grains/specimen_file.h>
 #include <kolsky/io/vtu.h>
+#include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/shpb.h>
 #include <kolsky/scenes/specimen.h>
 
@@ -101,22 +102,8 @@ namespace kolsky::scenes
         fem::BarInput::declare(prm, "Incident bar", incident, options);
         fem::BarInput::declare(prm, "Transmitted bar", transmitted, options);
         fem::PulseInput::declare(prm);
-        {
-          auto s = prm.subsection("Specimen source");
-          prm.declare("Source", "build", Selection("build|file|none"),
-                      "build: make the specimen from the subsections Specimen, Grains, Minerals and Intergranular "
-                      "(as the specimen scene does); file: load a specimen file the specimen scene wrote (the "
-                      "contact parameters still come from Minerals and Intergranular); none: the bars meet "
-                      "directly through a penalty contact (a calibration run).");
-          prm.declare("File", "", Anything(), "The specimen file for Source = file, relative to this file.");
-          prm.declare("Flattening angle", "0", Double(0, 30),
-                      "Loading angle 2 alpha of a flattened Brazilian disc (Wang et al.): two flats normal to the "
-                      "loading axis, each subtending 2 alpha, so the bars load the disc over a flat 2 R sin(alpha) "
-                      "wide instead of a line; degrees, 0 keeps the full disc. Source = build packs the flattened "
-                      "outline, with its rim row of particles along each flat; Source = file cuts the loaded disc "
-                      "at the flats, which leaves them rough at the particle scale. The reported stress stays "
-                      "2 P / (pi D t).");
-        }
+        SpecimenSource::declare(prm, "build|file|none",
+                                "the bars meet directly through a penalty contact (a calibration run).");
         SpecimenRecipe::declare(prm);
         {
           auto s = prm.subsection("Interface");
@@ -167,16 +154,7 @@ namespace kolsky::scenes
           prm.declare("DEM sample interval", "1e-6", Double(0),
                       "Interval of the DEM time series (energies, cracks, interface forces), s.");
         }
-        {
-          auto s = prm.subsection("Crack pattern");
-          prm.declare("Contact zone depth", "0.1", Double(0, 0.45),
-                      "Depth of the zone under each loaded face, as a fraction of D, whose cracks count as contact "
-                      "crushing: the splitting measures (initiation, early median |x|, axial band share) leave them "
-                      "out.");
-          prm.declare("Axial band half-width", "0.1", Double(0, 0.5),
-                      "Half-width of the band |y| < h D along the loading axis in which a splitting crack's tensile "
-                      "cracks gather; its share is set beside the band's share of the area.");
-        }
+        CrackPatternSettings::declare(prm);
         analysis::ThreeWaveParameters::declare(prm);
       }
 
@@ -186,16 +164,7 @@ namespace kolsky::scenes
         incident_ = fem::BarInput::parse(prm, "Incident bar", "incident", options);
         transmitted_ = fem::BarInput::parse(prm, "Transmitted bar", "transmitted", options);
         pulse_ = fem::PulseInput::parse(prm);
-        {
-          auto s = prm.subsection("Specimen source");
-          source_ = prm.get("Source");
-          if (source_ == "file")
-            file_ = prm.get_input_file("File");
-          flattening_ = prm.get_double("Flattening angle");
-        }
-        recipe_.parse(prm);
-        if (flattening_ > 0 && source_ == "build")
-          recipe_.flatten(flattening_);
+        source_.parse(prm, recipe_);
         {
           auto s = prm.subsection("Interface");
           wall_modulus_ = prm.get_positive("Wall modulus");
@@ -232,11 +201,7 @@ namespace kolsky::scenes
           std::sort(snapshots_.begin(), snapshots_.end());
           dem_interval_ = prm.get_positive("DEM sample interval");
         }
-        {
-          auto s = prm.subsection("Crack pattern");
-          contact_zone_depth_ = prm.get_double("Contact zone depth");
-          axial_band_half_width_ = prm.get_positive("Axial band half-width");
-        }
+        crack_pattern_.parse(prm);
         analysis::ThreeWaveParameters::parse(prm, setup_);
         if (pulse_.striker())
           {
@@ -249,7 +214,6 @@ namespace kolsky::scenes
       void run(RunContext &ctx) override;
 
     private:
-      std::unique_ptr<dem::Model> make_specimen(RunContext &ctx);
       void write_snapshot(RunContext &ctx, const dem::Model &model, double t, unsigned index) const;
       /// The axial nodes of a bar, placed along the global x axis from `x0`
       /// (its x = 0 end), with their axial displacement and velocity.
@@ -257,67 +221,16 @@ namespace kolsky::scenes
 
       fem::BarSettings incident_, transmitted_;
       fem::PulseInput pulse_;
-      std::string source_, file_;
-      double flattening_ = 0; // degrees, 2 alpha
+      SpecimenSource source_;
       SpecimenRecipe recipe_;
       double wall_modulus_ = 210e9, wall_ratio_ = 2.5, wall_friction_ = 0, bar_contact_factor_ = 10;
       double dt_requested_ = 0, wake_margin_ = 10e-6, specimen_time_ = 160e-6, energy_limit_ = 0.05;
       GaugeSettings gauges_;
       double sample_interval_ = 0.1e-6, dem_interval_ = 1e-6;
-      double contact_zone_depth_ = 0.1, axial_band_half_width_ = 0.1; // fractions of D
-      std::size_t specimen_grains_ = 0; // of the specimen make_specimen built
+      CrackPatternSettings crack_pattern_;
       std::vector<double> snapshots_;
       analysis::ThreeWaveSetup setup_;
     };
-
-    std::unique_ptr<dem::Model> ShpbScene::make_specimen(RunContext &ctx)
-    {
-      grains::SpecimenData data;
-      if (source_ == "file")
-        {
-          data = grains::load_specimen(file_);
-          ctx.summary.set("specimen.file", file_);
-        }
-      else
-        data = recipe_.build(ctx);
-      if (flattening_ > 0)
-        ctx.summary.set("specimen.flattening_angle_deg", flattening_);
-      if (flattening_ > 0 && source_ == "file")
-        {
-          // A loaded disc is cut at the flats: keep the particles wholly
-          // inside the flattened outline of the disc they fill. (A built one
-          // was packed to the flats.)
-          double radius = 0;
-          for (std::size_t i = 0; i < data.packing.size(); ++i)
-            radius = std::max(radius, data.packing.centres[i].norm() + data.packing.radii[i]);
-          grains::Packing kept;
-          kept.shape = grains::SpecimenShape::flattened(radius, flattening_);
-          std::vector<std::uint32_t> grain_of;
-          for (std::size_t i = 0; i < data.packing.size(); ++i)
-            if (kept.shape.holds(data.packing.centres[i], data.packing.radii[i]))
-              {
-                kept.centres.push_back(data.packing.centres[i]);
-                kept.radii.push_back(data.packing.radii[i]);
-                grain_of.push_back(data.grains.particle_grain[i]);
-              }
-          ctx.summary.set("specimen.particles_cut_by_flats", data.packing.size() - kept.size());
-          data.packing = std::move(kept);
-          data.grains.particle_grain = std::move(grain_of);
-          data.bonds = {}; // made anew on the cut disc
-        }
-      dem::ModelOptions options;
-      options.thickness = data.thickness;
-      options.threads = ctx.threads;
-      options.loading_axis = 0.0; // bars along x
-      auto model = std::make_unique<dem::Model>(options, recipe_.contact_parameters());
-      build_specimen_model(data, recipe_.contact_parameters(), *model);
-      ctx.summary.set("specimen.particles", model->particles().size());
-      ctx.summary.set("specimen.bonds", model->bond_count());
-      specimen_grains_ = data.grains.grains();
-      ctx.summary.set("specimen.grains", specimen_grains_);
-      ctx.summary.set("specimen.thickness_m", data.thickness);
-      return model;
-    }
 
     void ShpbScene::write_snapshot(RunContext &ctx, const dem::Model &model, double t, unsigned index) const
     {
@@ -379,10 +292,16 @@ namespace kolsky::scenes
 
       // ---- the bars ---------------------------------------------------
       auto build_start = clock_type::now();
-      const bool with_specimen = source_ != "none";
-      std::unique_ptr<dem::Model> model;
+      const bool with_specimen = source_.source != "none";
+      DiscSpecimen disc;
       if (with_specimen)
-        model = make_specimen(ctx);
+        {
+          dem::ModelOptions options;
+          options.threads = ctx.threads;
+          options.loading_axis = 0.0; // bars along x
+          disc = make_disc_specimen(ctx, source_, recipe_, options);
+        }
+      dem::Model *model = disc.model.get();
       const double thickness = with_specimen ? model->thickness() : recipe_.thickness();
       incident_.thickness = transmitted_.thickness = thickness;
       incident_.end_condition[0] = fem::EndCondition::free; // the pulse, then a dashpot
@@ -404,24 +323,12 @@ namespace kolsky::scenes
       // ---- the specimen between the faces ------------------------------
       std::size_t wall_in = 0, wall_out = 0;
       std::vector<dem::StrainGauge> specimen_gauges;
-      double diameter = 0;
-      dem::Vec2 disc_centre{0.0, 0.0};
-      double face_half_distance = 0; // the loaded faces sit at x = centre +- this
+      const double diameter = with_specimen ? disc.diameter : 0.05;
+      const dem::Vec2 disc_centre = disc.centre;
+      const double flattening = source_.flattening_deg;
       if (with_specimen)
         {
           const auto &p = model->particles();
-          double x_min = INFINITY, x_max = -INFINITY, y_min = INFINITY, y_max = -INFINITY;
-          for (std::size_t i = 0; i < p.size(); ++i)
-            {
-              x_min = std::min(x_min, p.x[i] - p.radius[i]);
-              x_max = std::max(x_max, p.x[i] + p.radius[i]);
-              y_min = std::min(y_min, p.y[i] - p.radius[i]);
-              y_max = std::max(y_max, p.y[i] + p.radius[i]);
-            }
-          // A flattened disc is D across its flats' normal, less between them.
-          diameter = flattening_ > 0 ? y_max - y_min : x_max - x_min;
-          disc_centre = {0.5 * (x_min + x_max), 0.5 * (y_min + y_max)};
-          face_half_distance = 0.5 * (x_max - x_min);
           auto face = [&](double x, double d, const std::string &name) {
             dem::WallSpec w;
             w.a = {x, -0.5 * d};
@@ -434,9 +341,9 @@ namespace kolsky::scenes
             return model->add_wall(w);
           };
           // The faces touch the outermost particles with no overlap.
-          wall_in = face(x_min, incident_.diameter, "incident face");
-          wall_out = face(x_max, transmitted_.diameter, "transmitted face");
-          if (flattening_ > 0)
+          wall_in = face(disc.x_min, incident_.diameter, "incident face");
+          wall_out = face(disc.x_max, transmitted_.diameter, "transmitted face");
+          if (flattening > 0)
             {
               // Which particles each face rests on. A packed flat is a row
               // whose every disc touches the flat plane, so the face bears on
@@ -448,11 +355,11 @@ namespace kolsky::scenes
               for (std::size_t i = 0; i < p.size(); ++i)
                 r_min = std::min(r_min, p.radius[i]);
               const double touch_tolerance = 1e-3 * r_min; // a 1e-3 r_min overlap carries ~1e-3 of a contact's strength
-              const double flat_half_width = 0.5 * diameter * std::sin(0.5 * flattening_ * M_PI / 180);
+              const double flat_half_width = 0.5 * diameter * std::sin(0.5 * flattening * M_PI / 180);
               for (const double side : {-1.0, 1.0})
                 {
                   const std::string name = side < 0 ? "incident" : "transmitted";
-                  const double plane = side < 0 ? x_min : x_max;
+                  const double plane = side < 0 ? disc.x_min : disc.x_max;
                   std::size_t touching = 0;
                   double y_lo = INFINITY, y_hi = -INFINITY;
                   for (std::size_t i = 0; i < p.size(); ++i)
@@ -479,12 +386,7 @@ namespace kolsky::scenes
             specimen_gauges.emplace_back(*model, dem::Vec2{x, 0.0}, gauges_.specimen_radius);
           model->compute_forces();
           model->reset_energy_account();
-          S.set("specimen.diameter_m", diameter);
-          S.set("specimen.height_m", y_max - y_min);
-          S.set("specimen.distance_between_faces_m", x_max - x_min);
         }
-      else
-        diameter = 0.05;
       build_seconds = seconds_since(build_start);
 
       // ---- time steps -----------------------------------------------------
@@ -530,7 +432,7 @@ namespace kolsky::scenes
       S.set("time.end_s", t_end);
       std::cout << "shpb: "
                 << (with_specimen ? std::to_string(model->particles().size()) + " particles in " +
-                                      std::to_string(specimen_grains_) + " grains (paper 68,693 in 2,052)"
+                                      std::to_string(disc.grains) + " grains (paper 68,693 in 2,052)"
                                   : "no specimen")
                 << "; bar step " << dt_bars << " s, coupled step " << dt_coupled << " s; front reaches the specimen at "
                 << t_arrival * 1e6 << " us; end " << t_end * 1e6 << " us" << std::endl;
@@ -579,13 +481,7 @@ namespace kolsky::scenes
           ++crack_counts[(cracks[cracks_seen].transgranular ? 2 : 0) + (cracks[cracks_seen].shear ? 1 : 0)];
         const double f_in = -coupled->interfaces()[0].force, f_out = coupled->interfaces()[1].force;
         const double residual = e.residual();
-        if (!std::isfinite(residual) || !std::isfinite(f_in) || !std::isfinite(f_out))
-          throw core::RunAborted("the DEM state is not finite (NaN or infinity) at t = " + std::to_string(t) +
-                                 " s: the time step is too large for the contact stiffness; lower Integration/Time step");
-        if (std::abs(residual) > energy_limit_ * std::max(1e-12, std::abs(e.input_work())) && e.input_work() > 1e-9)
-          throw core::RunAborted("the DEM energy balance residual " + std::to_string(residual) + " J exceeds " +
-                                 std::to_string(energy_limit_) + " of the input work " + std::to_string(e.input_work()) +
-                                 " J at t = " + std::to_string(t) + " s (energy growth: a numerical instability)");
+        check_dem_state(e, std::isfinite(f_in) && std::isfinite(f_out), energy_limit_, t);
         dem_series->append({t, t - t_arrival, f_in, f_out, e.kinetic_translational, e.kinetic_rotational,
                             e.strain_linear, e.strain_bond, e.slip_work,
                             e.local_damping_work + e.viscous_damping_work, e.broken_bond_energy,
@@ -769,117 +665,15 @@ namespace kolsky::scenes
               S.set(key + ".impulse_into_specimen_bar_side_N_s", -r[k].impulse_on_bar);
               S.set(key + ".impulse_into_specimen_dem_side_N_s", r[k].impulse_on_dem);
             }
-          const auto e = model->energies();
-          S.set("energy.kinetic_J", e.kinetic_translational + e.kinetic_rotational);
-          S.set("energy.strain_J", e.strain_linear + e.strain_bond);
-          S.set("energy.slip_work_J", e.slip_work);
-          S.set("energy.broken_bond_energy_J", e.broken_bond_energy);
-          S.set("energy.input_work_J", e.input_work());
-          S.set("energy.residual_J", e.residual());
-          S.set("energy.per_unit_thickness_note", "energies are of the 2D model of thickness t; divide by t for J/m");
+          report_energies(S, model->energies());
 
-          const auto &cracks = model->cracks();
-          const double total = double(std::max<std::size_t>(1, cracks.size()));
-          double elastic_until = INFINITY; // the splitting crack's start, s from arrival
-          S.set("cracks.total", cracks.size());
-          S.set("cracks.ig_tension_share", double(crack_counts[0]) / total);
-          S.set("cracks.ig_shear_share", double(crack_counts[1]) / total);
-          S.set("cracks.tg_tension_share", double(crack_counts[2]) / total);
-          S.set("cracks.tg_shear_share", double(crack_counts[3]) / total);
-          model->write_cracks(ctx.results);
           ctx.results.write_scalar("/dem/clock_start_s", t_wake, "s"); // DEM time 0 in the scene's time
-          // ct: crack times from the front's arrival (the DEM's clock starts at t_wake).
-          std::vector<double> ct, cr, cl, distances, hist(18, 0.0);
-          std::vector<analysis::CrackPoint> points; // about the disc's centre
-          double first = INFINITY, first_distance = 0;
-          for (const auto &c : cracks)
-            {
-              ct.push_back(c.time + t_wake - t_arrival);
-              cr.push_back(c.radius);
-              cl.push_back(c.width);
-              points.push_back({ct.back(), c.x - disc_centre.x, c.y - disc_centre.y, c.shear});
-              distances.push_back(std::hypot(points.back().x, points.back().y));
-              if (!c.shear)
-                hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
-              if (ct.back() < first)
-                first = ct.back(), first_distance = distances.back();
-            }
-          if (!cracks.empty())
-            {
-              const auto [early_median, early_count] = analysis::median_of_earliest(ct, distances);
-              S.set("cracks.early_median_distance_from_centre_m", early_median);
-              S.set("cracks.early_count", early_count);
-            }
-          ctx.results.write_vector("/dem/tension_crack_orientation_histogram", hist, "count per 10 degrees from the loading axis");
-          if (!cracks.empty())
-            {
-              S.set("cracks.first_time_s", first);
-              S.set("cracks.first_distance_from_centre_m", first_distance);
-              std::vector<double> times;
-              for (double s = 0; s <= specimen_time_; s += dem_interval_)
-                times.push_back(s);
-              const auto omega = analysis::damage_curve(ct, cr, cl, times);
-              ctx.results.write_vector("/dem/damage/time", times, "s");
-              ctx.results.write_vector("/dem/damage/omega", omega, "1");
-              try
-                {
-                  const auto fit = analysis::fit_weibull_damage(times, omega);
-                  S.set("damage.weibull_a_s", fit.a);
-                  S.set("damage.weibull_b", fit.b);
-                  S.set("damage.weibull_rms", fit.rms_residual);
-                }
-              catch (const std::invalid_argument &failure)
-                {
-                  S.set("damage.weibull_fit", std::string("not possible: ") + failure.what());
-                }
-              // Macro crack: the tensile cracks' spread across the loading axis.
-              double sum_y2 = 0, n_t = 0;
-              for (const auto &c : points)
-                if (!c.shear)
-                  sum_y2 += c.y * c.y, n_t += 1;
-              S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);
-
-              // Splitting against crushing: the contact zones apart.
-              const analysis::SplittingGeometry geometry{0.5 * diameter, std::min(face_half_distance, 0.5 * diameter),
-                                                         contact_zone_depth_ * diameter,
-                                                         axial_band_half_width_ * diameter};
-              const auto split = analysis::measure_splitting(points, geometry);
-              if (split.initiation_found)
-                elastic_until = split.initiation_time;
-              S.set("cracks.contact_zone_depth_m", geometry.contact_depth);
-              S.set("cracks.contact_zone_count", split.contact_zone_count);
-              S.set("cracks.central_tension_count", split.central_tension_count);
-              S.set("cracks.axial_band_half_width_m", geometry.band_half_width);
-              S.set("cracks.axial_band_area_share", split.axial_band_area_share);
-              if (split.initiation_found) // tensile cracks outside the contact zones
-                {
-                  S.set("cracks.axial_band_tension_share", split.axial_band_tension_share);
-                  S.set("cracks.axial_band_concentration",
-                        split.axial_band_tension_share / split.axial_band_area_share);
-                  S.set("cracks.splitting_initiation_time_s", split.initiation_time);
-                  S.set("cracks.splitting_initiation_x_m", split.initiation_x);
-                  S.set("cracks.splitting_initiation_distance_from_centre_m",
-                        std::hypot(split.initiation_x, split.initiation_y));
-                  S.set("cracks.splitting_early_median_abs_x_m", split.early_median_abs_x);
-                  S.set("cracks.splitting_early_count", split.early_count);
-                }
-            }
-          // Fragments at the end.
-          const auto &p = model->particles();
-          std::vector<double> volume(p.size());
-          for (std::size_t i = 0; i < p.size(); ++i)
-            volume[i] = M_PI * p.radius[i] * p.radius[i] * thickness;
-          std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
-          const auto &c = model->contacts();
-          for (std::size_t k = 0; k < c.size(); ++k)
-            if (c.state[k] & dem::contact_bonded)
-              bonds.emplace_back(c.i[k], c.j[k]);
-          const auto frag = analysis::find_fragments(volume, bonds);
-          S.set("fragments.count", frag.size.size());
-          S.set("fragments.largest_m3", frag.size.empty() ? 0.0 : frag.size.front());
-          S.set("fragments.d50_m3", frag.d50);
-          ctx.results.write_vector("/dem/fragments/sorted_size", frag.sorted_size, "m^3");
-          ctx.results.write_vector("/dem/fragments/passing_fraction", frag.passing_fraction, "1");
+          // Crack times from the front's arrival (the DEM's clock starts at t_wake).
+          const auto crack_report = report_cracks_and_fragments(ctx, *model, disc, crack_pattern_, t_wake - t_arrival,
+                                                                specimen_time_, dem_interval_);
+          const auto &cracks = model->cracks();
+          const std::vector<double> &ct = crack_report.times;
+          const double elastic_until = crack_report.splitting_initiation_time; // the splitting crack's start
 
           // Specimen gauges: rupture times and the crack velocity SG1 -> SG2.
           std::vector<double> rupture(specimen_gauges.size());
@@ -943,39 +737,15 @@ namespace kolsky::scenes
                   window.push_back(i);
               }
           }
-          for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
-            {
-              const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
-              const double x = gauges_.specimen_positions[g] - disc_centre.x;
-              if (std::abs(x) + gauges_.specimen_radius >= 0.45 * diameter)
-                continue; // too near a face for the point-load solution
-              std::vector<double> sigma, exx, eyy;
-              for (const std::size_t i : window)
-                {
-                  sigma.push_back((direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness));
-                  exx.push_back(sg_strain_xx[g][i]);
-                  eyy.push_back(sg_strain[g][i]);
-                }
-              const auto fit =
-                analysis::fit_disc_elasticity(sigma, exx, eyy, analysis::gauge_stress_ratios(x, 0, gauges_.specimen_radius, diameter));
-              S.set(key + "elastic_fit_samples", fit.samples);
-              if (!fit.measured)
-                {
-                  S.set(key + "elastic_fit", "not measured: " + fit.why_not);
-                  continue;
-                }
-              S.set(key + "elastic_modulus_Pa", fit.modulus);
-              S.set(key + "poisson_ratio", fit.poisson);
-              S.set(key + "elastic_fit_relative_rms", fit.relative_rms);
-              if (g == 0)
-                {
-                  S.set("specimen.elastic_modulus_Pa", fit.modulus);
-                  S.set("specimen.poisson_ratio", fit.poisson);
-                  std::cout << "shpb: disc elastic modulus " << fit.modulus / 1e9 << " GPa, Poisson's ratio "
-                            << fit.poisson << " (SG1, " << fit.samples << " samples in equilibrium before cracking; "
-                            << "the strain rate uses E_s = " << setup_.static_modulus / 1e9 << " GPa)" << std::endl;
-                }
-            }
+          std::vector<double> gauge_x;
+          for (const double x : gauges_.specimen_positions)
+            gauge_x.push_back(x - disc_centre.x);
+          const auto fit = report_gauge_elasticity(S, gauge_x, gauges_.specimen_radius, diameter, thickness, window,
+                                                   direct_force_in, direct_force_out, sg_strain_xx, sg_strain);
+          if (fit.measured)
+            std::cout << "shpb: disc elastic modulus " << fit.modulus / 1e9 << " GPa, Poisson's ratio " << fit.poisson
+                      << " (SG1, " << fit.samples << " samples in equilibrium before cracking; "
+                      << "the strain rate uses E_s = " << setup_.static_modulus / 1e9 << " GPa)" << std::endl;
         }
       output_seconds += seconds_since(t0);
 

@@ -15,3 +15,11 @@ endforeach()
 # 2. Bad input: each case is a parameter file (or a good one with --set
 #    changes) whose .expected names the exit code 2 and the one-line message.
 include(${CMAKE_CURRENT_SOURCE_DIR}/param_tests.cmake)
+
+# 3. The static Brazilian file builds the main job's disc.
+if(shpb IN_LIST KOLSKY_SCENES AND brazilian IN_LIST KOLSKY_SCENES)
+  add_test(NAME params.same_disc_static_and_main
+           COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/same_disc.py
+                   ${CMAKE_SOURCE_DIR}/params/shpb-granite-test1.prm
+                   ${CMAKE_SOURCE_DIR}/params/brazilian-granite-static.prm)
+endif()

@@ -1,0 +1,101 @@
+#pragma once
+
+// What the scenes that load a grain-based disc share: where the disc comes
+// from (built or loaded, plain or flattened), its extent, and the crack,
+// damage and fragment report of a loaded disc. The SHPB scene loads it with
+// bars, the Brazilian scene with platens; both along x.
+
+#include <kolsky/analysis/disc_elasticity.h>
+#include <kolsky/dem/model.h>
+#include <kolsky/scenes/scene.h>
+#include <kolsky/scenes/specimen.h>
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace kolsky::scenes
+{
+  /// Subsection "Specimen source": build the disc from the recipe, or load a
+  /// specimen file, and the flattening angle of its loaded flats.
+  struct SpecimenSource
+  {
+    std::string source = "build"; ///< build, file (or none where the scene allows it)
+    std::string file;
+    double flattening_deg = 0;    ///< loading angle 2 alpha of the flats; 0 = plain disc
+
+    /// `choices` is the Selection pattern of Source ("build|file" or
+    /// "build|file|none"); `none_meaning` documents none when allowed.
+    static void declare(core::ParameterSet &prm, const std::string &choices, const std::string &none_meaning);
+    /// Reads the entries; a built flattened disc is packed to its flats
+    /// (recipe.flatten).
+    void parse(const core::ParameterSet &prm, SpecimenRecipe &recipe);
+  };
+
+  /// A disc in a DEM model, with the extent the loading faces and the
+  /// measurements are placed by.
+  struct DiscSpecimen
+  {
+    std::unique_ptr<dem::Model> model;
+    std::size_t grains = 0;
+    double x_min = 0, x_max = 0, y_min = 0, y_max = 0; ///< bounding box of the particles [m]
+    double diameter = 0;           ///< D of the stress formula (across the flats' normal if flattened) [m]
+    dem::Vec2 centre{0.0, 0.0};    ///< bounding-box centre [m]
+    double face_half_distance = 0; ///< the loaded faces sit at x = centre +- this [m]
+  };
+
+  /// Builds (or loads and, when flattened, cuts) the disc into a new model
+  /// with `options` (thickness from the specimen). Reports the specimen's
+  /// counts and extent under "specimen." in the summary.
+  DiscSpecimen make_disc_specimen(RunContext &ctx, const SpecimenSource &source, const SpecimenRecipe &recipe,
+                                  dem::ModelOptions options);
+
+  /// Subsection "Crack pattern": the zones that tell splitting from crushing.
+  struct CrackPatternSettings
+  {
+    double contact_zone_depth = 0.1;    ///< fraction of D under each loaded face
+    double axial_band_half_width = 0.1; ///< fraction of D
+
+    static void declare(core::ParameterSet &prm);
+    void parse(const core::ParameterSet &prm);
+  };
+
+  struct CrackReport
+  {
+    std::vector<double> times;   ///< crack times on the scene's clock (DEM time + time_offset) [s]
+    double splitting_initiation_time = std::numeric_limits<double>::infinity(); ///< same clock [s]
+  };
+
+  /// The crack log (to run.h5), the shares by class and mode, the
+  /// orientation histogram, the splitting measures, the damage curve from
+  /// 0 to `damage_span` at `damage_interval` with its Weibull fit, and the
+  /// fragments of the intact bonds, into the summary. Crack times are
+  /// reported as DEM time + `time_offset`.
+  CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const DiscSpecimen &disc,
+                                          const CrackPatternSettings &settings, double time_offset,
+                                          double damage_span, double damage_interval);
+
+  /// Throws core::RunAborted when the DEM state at time t is not finite
+  /// (`finite` false, or a NaN energy) or the energy balance residual
+  /// exceeds `energy_limit` of the input work (a numerical blow-up).
+  void check_dem_state(const dem::Energies &energies, bool finite, double energy_limit, double t);
+
+  /// The energy account at the end of a run into the summary ("energy.").
+  void report_energies(io::Summary &summary, const dem::Energies &energies);
+
+  /// The disc's E and nu from each gauge on the loading axis: gauge g at x =
+  /// gauge_x[g] from the disc centre, of radius gauge_radius; the samples in
+  /// `window` of the loaded faces' forces (force_a, force_b) and the gauges'
+  /// strains fitted to the point-load disc solution (analysis::
+  /// fit_disc_elasticity). Gauges within 0.45 D of a face are left out.
+  /// Writes specimen_gauges.SGk.* and, for SG1, specimen.elastic_modulus_Pa
+  /// and specimen.poisson_ratio; returns SG1's fit.
+  analysis::DiscElasticity report_gauge_elasticity(io::Summary &summary, const std::vector<double> &gauge_x,
+                                                   double gauge_radius, double diameter, double thickness,
+                                                   const std::vector<std::size_t> &window,
+                                                   const std::vector<double> &force_a,
+                                                   const std::vector<double> &force_b,
+                                                   const std::vector<std::vector<double>> &eps_xx,
+                                                   const std::vector<std::vector<double>> &eps_yy);
+} // namespace kolsky::scenes

@@ -1,0 +1,311 @@
+#include <kolsky/analysis/crack_pattern.h>
+#include <kolsky/analysis/fits.h>
+#include <kolsky/analysis/fragments.h>
+#include <kolsky/core/input_error.h>
+#include <kolsky/grains/specimen_file.h>
+#include <kolsky/scenes/disc_specimen.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace kolsky::scenes
+{
+  using dealii::Patterns::Anything;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Selection;
+
+  void SpecimenSource::declare(core::ParameterSet &prm, const std::string &choices, const std::string &none_meaning)
+  {
+    auto s = prm.subsection("Specimen source");
+    prm.declare("Source", "build", Selection(choices),
+                "build: make the specimen from the subsections Specimen, Grains, Minerals and Intergranular (as "
+                "the specimen scene does); file: load a specimen file the specimen scene wrote (the contact "
+                "parameters still come from Minerals and Intergranular)" +
+                  (none_meaning.empty() ? std::string(".") : "; none: " + none_meaning));
+    prm.declare("File", "", Anything(), "The specimen file for Source = file, relative to this file.");
+    prm.declare("Flattening angle", "0", Double(0, 30),
+                "Loading angle 2 alpha of a flattened Brazilian disc (Wang et al.): two flats normal to the "
+                "loading axis, each subtending 2 alpha, so the faces load the disc over a flat 2 R sin(alpha) "
+                "wide instead of a line; degrees, 0 keeps the full disc. Source = build packs the flattened "
+                "outline, with its rim row of particles along each flat; Source = file cuts the loaded disc "
+                "at the flats, which leaves them rough at the particle scale. The reported stress stays "
+                "2 P / (pi D t).");
+  }
+
+  void SpecimenSource::parse(const core::ParameterSet &prm, SpecimenRecipe &recipe)
+  {
+    {
+      auto s = prm.subsection("Specimen source");
+      source = prm.get("Source");
+      if (source == "file")
+        file = prm.get_input_file("File");
+      flattening_deg = prm.get_double("Flattening angle");
+    }
+    recipe.parse(prm);
+    if (flattening_deg > 0 && source == "build")
+      recipe.flatten(flattening_deg);
+  }
+
+  DiscSpecimen make_disc_specimen(RunContext &ctx, const SpecimenSource &source, const SpecimenRecipe &recipe,
+                                  dem::ModelOptions options)
+  {
+    grains::SpecimenData data;
+    if (source.source == "file")
+      {
+        data = grains::load_specimen(source.file);
+        ctx.summary.set("specimen.file", source.file);
+      }
+    else
+      data = recipe.build(ctx);
+    if (source.flattening_deg > 0)
+      ctx.summary.set("specimen.flattening_angle_deg", source.flattening_deg);
+    if (source.flattening_deg > 0 && source.source == "file")
+      {
+        // A loaded disc is cut at the flats: keep the particles wholly
+        // inside the flattened outline of the disc they fill. (A built one
+        // was packed to the flats.)
+        double radius = 0;
+        for (std::size_t i = 0; i < data.packing.size(); ++i)
+          radius = std::max(radius, data.packing.centres[i].norm() + data.packing.radii[i]);
+        grains::Packing kept;
+        kept.shape = grains::SpecimenShape::flattened(radius, source.flattening_deg);
+        std::vector<std::uint32_t> grain_of;
+        for (std::size_t i = 0; i < data.packing.size(); ++i)
+          if (kept.shape.holds(data.packing.centres[i], data.packing.radii[i]))
+            {
+              kept.centres.push_back(data.packing.centres[i]);
+              kept.radii.push_back(data.packing.radii[i]);
+              grain_of.push_back(data.grains.particle_grain[i]);
+            }
+        ctx.summary.set("specimen.particles_cut_by_flats", data.packing.size() - kept.size());
+        data.packing = std::move(kept);
+        data.grains.particle_grain = std::move(grain_of);
+        data.bonds = {}; // made anew on the cut disc
+      }
+    options.thickness = data.thickness;
+    DiscSpecimen disc;
+    disc.model = std::make_unique<dem::Model>(options, recipe.contact_parameters());
+    build_specimen_model(data, recipe.contact_parameters(), *disc.model);
+    disc.grains = data.grains.grains();
+    ctx.summary.set("specimen.particles", disc.model->particles().size());
+    ctx.summary.set("specimen.bonds", disc.model->bond_count());
+    ctx.summary.set("specimen.grains", disc.grains);
+    ctx.summary.set("specimen.thickness_m", data.thickness);
+
+    const auto &p = disc.model->particles();
+    disc.x_min = disc.y_min = INFINITY;
+    disc.x_max = disc.y_max = -INFINITY;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        disc.x_min = std::min(disc.x_min, p.x[i] - p.radius[i]);
+        disc.x_max = std::max(disc.x_max, p.x[i] + p.radius[i]);
+        disc.y_min = std::min(disc.y_min, p.y[i] - p.radius[i]);
+        disc.y_max = std::max(disc.y_max, p.y[i] + p.radius[i]);
+      }
+    // A flattened disc is D across its flats' normal, less between them.
+    disc.diameter = source.flattening_deg > 0 ? disc.y_max - disc.y_min : disc.x_max - disc.x_min;
+    disc.centre = {0.5 * (disc.x_min + disc.x_max), 0.5 * (disc.y_min + disc.y_max)};
+    disc.face_half_distance = 0.5 * (disc.x_max - disc.x_min);
+    ctx.summary.set("specimen.diameter_m", disc.diameter);
+    ctx.summary.set("specimen.height_m", disc.y_max - disc.y_min);
+    ctx.summary.set("specimen.distance_between_faces_m", disc.x_max - disc.x_min);
+    return disc;
+  }
+
+  void CrackPatternSettings::declare(core::ParameterSet &prm)
+  {
+    auto s = prm.subsection("Crack pattern");
+    prm.declare("Contact zone depth", "0.1", Double(0, 0.45),
+                "Depth of the zone under each loaded face, as a fraction of D, whose cracks count as contact "
+                "crushing: the splitting measures (initiation, early median |x|, axial band share) leave them "
+                "out.");
+    prm.declare("Axial band half-width", "0.1", Double(0, 0.5),
+                "Half-width of the band |y| < h D along the loading axis in which a splitting crack's tensile "
+                "cracks gather; its share is set beside the band's share of the area.");
+  }
+
+  void CrackPatternSettings::parse(const core::ParameterSet &prm)
+  {
+    auto s = prm.subsection("Crack pattern");
+    contact_zone_depth = prm.get_double("Contact zone depth");
+    axial_band_half_width = prm.get_positive("Axial band half-width");
+  }
+
+  CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const DiscSpecimen &disc,
+                                          const CrackPatternSettings &settings, double time_offset,
+                                          double damage_span, double damage_interval)
+  {
+    io::Summary &S = ctx.summary;
+    CrackReport report;
+    const auto &cracks = model.cracks();
+    std::size_t counts[4] = {0, 0, 0, 0}; // IG tension, IG shear, TG tension, TG shear
+    for (const auto &c : cracks)
+      ++counts[(c.transgranular ? 2 : 0) + (c.shear ? 1 : 0)];
+    const double total = double(std::max<std::size_t>(1, cracks.size()));
+    S.set("cracks.total", cracks.size());
+    S.set("cracks.ig_tension_share", double(counts[0]) / total);
+    S.set("cracks.ig_shear_share", double(counts[1]) / total);
+    S.set("cracks.tg_tension_share", double(counts[2]) / total);
+    S.set("cracks.tg_shear_share", double(counts[3]) / total);
+    model.write_cracks(ctx.results);
+
+    std::vector<double> radii, widths, distances, hist(18, 0.0);
+    std::vector<analysis::CrackPoint> points; // about the disc's centre
+    double first = INFINITY, first_distance = 0;
+    for (const auto &c : cracks)
+      {
+        report.times.push_back(c.time + time_offset);
+        radii.push_back(c.radius);
+        widths.push_back(c.width);
+        points.push_back({report.times.back(), c.x - disc.centre.x, c.y - disc.centre.y, c.shear});
+        distances.push_back(std::hypot(points.back().x, points.back().y));
+        if (!c.shear)
+          hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
+        if (report.times.back() < first)
+          first = report.times.back(), first_distance = distances.back();
+      }
+    ctx.results.write_vector("/dem/tension_crack_orientation_histogram", hist,
+                             "count per 10 degrees from the loading axis");
+    if (!cracks.empty())
+      {
+        const auto [early_median, early_count] = analysis::median_of_earliest(report.times, distances);
+        S.set("cracks.early_median_distance_from_centre_m", early_median);
+        S.set("cracks.early_count", early_count);
+        S.set("cracks.first_time_s", first);
+        S.set("cracks.first_distance_from_centre_m", first_distance);
+        std::vector<double> times;
+        for (double s = 0; s <= damage_span; s += damage_interval)
+          times.push_back(s);
+        const auto omega = analysis::damage_curve(report.times, radii, widths, times);
+        ctx.results.write_vector("/dem/damage/time", times, "s");
+        ctx.results.write_vector("/dem/damage/omega", omega, "1");
+        try
+          {
+            const auto fit = analysis::fit_weibull_damage(times, omega);
+            S.set("damage.weibull_a_s", fit.a);
+            S.set("damage.weibull_b", fit.b);
+            S.set("damage.weibull_rms", fit.rms_residual);
+          }
+        catch (const std::invalid_argument &failure)
+          {
+            S.set("damage.weibull_fit", std::string("not possible: ") + failure.what());
+          }
+        // Macro crack: the tensile cracks' spread across the loading axis.
+        double sum_y2 = 0, n_t = 0;
+        for (const auto &c : points)
+          if (!c.shear)
+            sum_y2 += c.y * c.y, n_t += 1;
+        S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);
+
+        // Splitting against crushing: the contact zones apart.
+        const analysis::SplittingGeometry geometry{0.5 * disc.diameter,
+                                                   std::min(disc.face_half_distance, 0.5 * disc.diameter),
+                                                   settings.contact_zone_depth * disc.diameter,
+                                                   settings.axial_band_half_width * disc.diameter};
+        const auto split = analysis::measure_splitting(points, geometry);
+        S.set("cracks.contact_zone_depth_m", geometry.contact_depth);
+        S.set("cracks.contact_zone_count", split.contact_zone_count);
+        S.set("cracks.central_tension_count", split.central_tension_count);
+        S.set("cracks.axial_band_half_width_m", geometry.band_half_width);
+        S.set("cracks.axial_band_area_share", split.axial_band_area_share);
+        if (split.initiation_found) // tensile cracks outside the contact zones
+          {
+            report.splitting_initiation_time = split.initiation_time;
+            S.set("cracks.axial_band_tension_share", split.axial_band_tension_share);
+            S.set("cracks.axial_band_concentration", split.axial_band_tension_share / split.axial_band_area_share);
+            S.set("cracks.splitting_initiation_time_s", split.initiation_time);
+            S.set("cracks.splitting_initiation_x_m", split.initiation_x);
+            S.set("cracks.splitting_initiation_distance_from_centre_m",
+                  std::hypot(split.initiation_x, split.initiation_y));
+            S.set("cracks.splitting_early_median_abs_x_m", split.early_median_abs_x);
+            S.set("cracks.splitting_early_count", split.early_count);
+          }
+      }
+
+    // Fragments: particles joined by intact bonds, at the end.
+    const auto &p = model.particles();
+    std::vector<double> volume(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      volume[i] = M_PI * p.radius[i] * p.radius[i] * model.thickness();
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
+    const auto &c = model.contacts();
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if (c.state[k] & dem::contact_bonded)
+        bonds.emplace_back(c.i[k], c.j[k]);
+    const auto fragments = analysis::find_fragments(volume, bonds);
+    S.set("fragments.count", fragments.size.size());
+    S.set("fragments.largest_m3", fragments.size.empty() ? 0.0 : fragments.size.front());
+    S.set("fragments.d50_m3", fragments.d50);
+    ctx.results.write_vector("/dem/fragments/sorted_size", fragments.sorted_size, "m^3");
+    ctx.results.write_vector("/dem/fragments/passing_fraction", fragments.passing_fraction, "1");
+    return report;
+  }
+
+  void check_dem_state(const dem::Energies &e, bool finite, double energy_limit, double t)
+  {
+    const double residual = e.residual();
+    if (!finite || !std::isfinite(residual))
+      throw core::RunAborted("the DEM state is not finite (NaN or infinity) at t = " + std::to_string(t) +
+                             " s: the time step is too large for the contact stiffness; lower Integration/Time step");
+    if (e.input_work() > 1e-9 && std::abs(residual) > energy_limit * std::abs(e.input_work()))
+      throw core::RunAborted("the DEM energy balance residual " + std::to_string(residual) + " J exceeds " +
+                             std::to_string(energy_limit) + " of the input work " + std::to_string(e.input_work()) +
+                             " J at t = " + std::to_string(t) + " s (energy growth: a numerical instability)");
+  }
+
+  void report_energies(io::Summary &S, const dem::Energies &e)
+  {
+    S.set("energy.kinetic_J", e.kinetic_translational + e.kinetic_rotational);
+    S.set("energy.strain_J", e.strain_linear + e.strain_bond);
+    S.set("energy.slip_work_J", e.slip_work);
+    S.set("energy.damping_work_J", e.local_damping_work + e.viscous_damping_work);
+    S.set("energy.broken_bond_energy_J", e.broken_bond_energy);
+    S.set("energy.input_work_J", e.input_work());
+    S.set("energy.residual_J", e.residual());
+    S.set("energy.per_unit_thickness_note", "energies are of the 2D model of thickness t; divide by t for J/m");
+  }
+
+  analysis::DiscElasticity report_gauge_elasticity(io::Summary &S, const std::vector<double> &gauge_x,
+                                                   double gauge_radius, double diameter, double thickness,
+                                                   const std::vector<std::size_t> &window,
+                                                   const std::vector<double> &force_a,
+                                                   const std::vector<double> &force_b,
+                                                   const std::vector<std::vector<double>> &eps_xx,
+                                                   const std::vector<std::vector<double>> &eps_yy)
+  {
+    analysis::DiscElasticity first;
+    first.why_not = "SG1 is too near a face for the point-load solution";
+    for (std::size_t g = 0; g < gauge_x.size(); ++g)
+      {
+        const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
+        if (std::abs(gauge_x[g]) + gauge_radius >= 0.45 * diameter)
+          continue; // too near a face for the point-load solution
+        std::vector<double> sigma, exx, eyy;
+        for (const std::size_t i : window)
+          {
+            sigma.push_back((force_a[i] + force_b[i]) / (M_PI * diameter * thickness));
+            exx.push_back(eps_xx[g][i]);
+            eyy.push_back(eps_yy[g][i]);
+          }
+        const auto fit = analysis::fit_disc_elasticity(
+          sigma, exx, eyy, analysis::gauge_stress_ratios(gauge_x[g], 0, gauge_radius, diameter));
+        if (g == 0)
+          first = fit;
+        S.set(key + "elastic_fit_samples", fit.samples);
+        if (!fit.measured)
+          {
+            S.set(key + "elastic_fit", "not measured: " + fit.why_not);
+            continue;
+          }
+        S.set(key + "elastic_modulus_Pa", fit.modulus);
+        S.set(key + "poisson_ratio", fit.poisson);
+        S.set(key + "elastic_fit_relative_rms", fit.relative_rms);
+        if (g == 0)
+          {
+            S.set("specimen.elastic_modulus_Pa", fit.modulus);
+            S.set("specimen.poisson_ratio", fit.poisson);
+          }
+      }
+    return first;
+  }
+} // namespace kolsky::scenes
