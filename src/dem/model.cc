@@ -525,17 +525,6 @@ namespace kolsky::dem
       const double *__restrict ma = p_.mass.data(), *__restrict in = p_.inertia.data();
       const std::uint8_t *__restrict fix = p_.fixity.data();
       double vmax2 = 0;
-      auto drift_one = [&](std::size_t q) {
-        if constexpr (Drift)
-          {
-            x[q] += dt * vx[q];
-            y[q] += dt * vy[q];
-            rot[q] += dt * om[q];
-            vmax2 = max_of(vmax2, vx[q] * vx[q] + vy[q] * vy[q]);
-          }
-        else
-          (void)q;
-      };
       double dissipated = 0;
       if (alpha == 0.0)
         {
@@ -582,24 +571,51 @@ namespace kolsky::dem
         {
           // PFC local damping: F_d = -alpha |F| sign(v) a component; its work is
           // F_d times the mean velocity of the kick, which is exactly the part of
-          // the kinetic-energy change it causes.
-          auto damp = [&](double &v, double force, double hw) {
-            const double fd = v > 0 ? -alpha * std::fabs(force) : (v < 0 ? alpha * std::fabs(force) : 0.0);
-            const double v0 = v;
-            v += hw * (force + fd);
-            dissipated -= fd * 0.5 * (v0 + v) * h;
-          };
-          for (std::size_t q = lo; q < hi; ++q)
+          // the kinetic-energy change it causes. Branch-free, as above, so that
+          // quasi-static runs vectorise too.
+          constexpr std::size_t chunk = 256;
+          double hx[chunk], hy[chunk], hr[chunk];
+          for (std::size_t q0 = lo; q0 < hi; q0 += chunk)
             {
-              const std::uint8_t f = fix[q];
-              const double hm = 1.0 / ma[q] * h, hi_ = 1.0 / in[q] * h;
-              if (!(f & fix_x))
-                damp(vx[q], fx[q], hm);
-              if (!(f & fix_y))
-                damp(vy[q], fy[q], hm);
-              if (!(f & fix_rotation))
-                damp(om[q], mo[q], hi_);
-              drift_one(q);
+              const std::size_t len = std::min(chunk, hi - q0);
+              for (std::size_t u = 0; u < len; ++u)
+                {
+                  const std::uint8_t f = fix[q0 + u];
+                  hx[u] = (f & fix_x) ? 1.0 : 0.0;
+                  hy[u] = (f & fix_y) ? 1.0 : 0.0;
+                  hr[u] = (f & fix_rotation) ? 1.0 : 0.0;
+                }
+              double vm = 0, work = 0;
+#pragma omp simd reduction(max : vm) reduction(+ : work)
+              for (std::size_t u = 0; u < len; ++u)
+                {
+                  const std::size_t q = q0 + u;
+                  const double hm = 1.0 / ma[q] * h, hi_ = 1.0 / in[q] * h;
+                  auto damping = [alpha](double v, double force) {
+                    return v > 0 ? -alpha * std::fabs(force) : (v < 0 ? alpha * std::fabs(force) : 0.0);
+                  };
+                  const double dx = damping(vx[q], fx[q]), dy = damping(vy[q], fy[q]), dr = damping(om[q], mo[q]);
+                  const double nvx = vx[q] + hm * (fx[q] + dx), nvy = vy[q] + hm * (fy[q] + dy),
+                               nom = om[q] + hi_ * (mo[q] + dr);
+                  const double ux = hx[u] != 0.0 ? vx[q] : nvx;
+                  const double uy = hy[u] != 0.0 ? vy[q] : nvy;
+                  const double uo = hr[u] != 0.0 ? om[q] : nom;
+                  work += (hx[u] != 0.0 ? 0.0 : dx * 0.5 * (vx[q] + ux) * h) +
+                          (hy[u] != 0.0 ? 0.0 : dy * 0.5 * (vy[q] + uy) * h) +
+                          (hr[u] != 0.0 ? 0.0 : dr * 0.5 * (om[q] + uo) * h);
+                  vx[q] = ux;
+                  vy[q] = uy;
+                  om[q] = uo;
+                  if constexpr (Drift)
+                    {
+                      x[q] += dt * ux;
+                      y[q] += dt * uy;
+                      rot[q] += dt * uo;
+                      vm = max_of(vm, ux * ux + uy * uy);
+                    }
+                }
+              vmax2 = max_of(vmax2, vm);
+              dissipated -= work;
             }
         }
       scratch_[2 * b]     = dissipated;
