@@ -205,60 +205,68 @@ namespace kolsky::scenes
       bool disc_failed = false;
       double next_sample = 0;
       const auto loop_start = clock_type::now();
-      while (model.time() < max_time_)
+      try
         {
-          RunContext::throw_if_stop_requested();
-          model.step(dt);
-          const double f_left = -model.wall_force(left).x, f_right = model.wall_force(right).x;
-          const double sigma = (f_left + f_right) / (M_PI * diameter * thickness);
-          if (sigma > peak)
-            peak = sigma, peak_time = model.time(), peak_left = f_left, peak_right = f_right;
-          const bool failed = !model.cracks().empty() && sigma < post_peak_ * peak &&
-                              2 * velocity_ * (model.time() - peak_time) >= post_peak_travel_ * diameter;
-          if (model.time() >= next_sample || failed)
+          while (model.time() < max_time_)
             {
-              next_sample += sample_interval_;
-              const auto e = model.energies();
-              const double residual = e.residual();
-              check_dem_state(e, std::isfinite(sigma), energy_limit_, model.time());
-              const auto &cracks = model.cracks();
-              for (; cracks_seen < cracks.size(); ++cracks_seen)
-                shear += cracks[cracks_seen].shear;
-              const double kinetic = e.kinetic_translational + e.kinetic_rotational;
-              std::vector<double> row{model.time(),
-                                      2 * velocity_ * model.time(),
-                                      f_left,
-                                      f_right,
-                                      sigma,
-                                      kinetic,
-                                      e.strain_linear + e.strain_bond,
-                                      e.slip_work,
-                                      e.local_damping_work + e.viscous_damping_work,
-                                      e.broken_bond_energy,
-                                      e.input_work(),
-                                      residual,
-                                      double(cracks.size() - shear),
-                                      double(shear)};
-              time.push_back(model.time());
-              force_left.push_back(f_left);
-              force_right.push_back(f_right);
-              kinetic_share.push_back(e.input_work() > 0 ? kinetic / e.input_work() : 0.0);
-              for (std::size_t g = 0; g < gauges.size(); ++g)
+              RunContext::throw_if_stop_requested();
+              model.step(dt);
+              const double f_left = -model.wall_force(left).x, f_right = model.wall_force(right).x;
+              const double sigma = (f_left + f_right) / (M_PI * diameter * thickness);
+              if (sigma > peak)
+                peak = sigma, peak_time = model.time(), peak_left = f_left, peak_right = f_right;
+              const bool failed = !model.cracks().empty() && sigma < post_peak_ * peak &&
+                                  2 * velocity_ * (model.time() - peak_time) >= post_peak_travel_ * diameter;
+              if (model.time() >= next_sample || failed)
                 {
-                  const auto eps = gauges[g].strain(model);
-                  eps_xx[g].push_back(eps[0]);
-                  eps_yy[g].push_back(eps[1]);
-                  row.push_back(eps[0]);
-                  row.push_back(eps[1]);
+                  next_sample += sample_interval_;
+                  const auto e = model.energies();
+                  const double residual = e.residual();
+                  check_dem_state(e, std::isfinite(sigma), energy_limit_, model.time());
+                  const auto &cracks = model.cracks();
+                  for (; cracks_seen < cracks.size(); ++cracks_seen)
+                    shear += cracks[cracks_seen].shear;
+                  const double kinetic = e.kinetic_translational + e.kinetic_rotational;
+                  std::vector<double> row{model.time(),
+                                          2 * velocity_ * model.time(),
+                                          f_left,
+                                          f_right,
+                                          sigma,
+                                          kinetic,
+                                          e.strain_linear + e.strain_bond,
+                                          e.slip_work,
+                                          e.local_damping_work + e.viscous_damping_work,
+                                          e.broken_bond_energy,
+                                          e.input_work(),
+                                          residual,
+                                          double(cracks.size() - shear),
+                                          double(shear)};
+                  time.push_back(model.time());
+                  force_left.push_back(f_left);
+                  force_right.push_back(f_right);
+                  kinetic_share.push_back(e.input_work() > 0 ? kinetic / e.input_work() : 0.0);
+                  for (std::size_t g = 0; g < gauges.size(); ++g)
+                    {
+                      const auto eps = gauges[g].strain(model);
+                      eps_xx[g].push_back(eps[0]);
+                      eps_yy[g].push_back(eps[1]);
+                      row.push_back(eps[0]);
+                      row.push_back(eps[1]);
+                    }
+                  series.append(row);
+                  ctx.results.flush_if_due();
                 }
-              series.append(row);
-              ctx.results.flush_if_due();
+              if (failed)
+                {
+                  disc_failed = true;
+                  break;
+                }
             }
-          if (failed)
-            {
-              disc_failed = true;
-              break;
-            }
+        }
+      catch (const core::RunAborted &)
+        {
+          model.write_cracks(ctx.results); // the cracks so far, beside the flushed series
+          throw;
         }
       const double loop_seconds = std::chrono::duration<double>(clock_type::now() - loop_start).count();
       const auto analysis_start = clock_type::now();

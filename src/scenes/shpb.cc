@@ -538,29 +538,37 @@ namespace kolsky::scenes
           transmitted.set_time_step(dt_coupled);
           double next_dem_sample = t;
           const auto phase2 = clock_type::now();
-          while (t < t_specimen_end - 1e-15)
+          try
             {
-              coupled->step(dt_coupled);
-              t += dt_coupled;
-              const auto out0 = clock_type::now();
-              gauges.add(t, {incident.gauge_strain(gauge_a), transmitted.gauge_strain(gauge_b)});
-              if (t >= next_dem_sample)
+              while (t < t_specimen_end - 1e-15)
                 {
-                  record_dem(t);
-                  next_dem_sample += dem_interval_;
+                  coupled->step(dt_coupled);
+                  t += dt_coupled;
+                  const auto out0 = clock_type::now();
+                  gauges.add(t, {incident.gauge_strain(gauge_a), transmitted.gauge_strain(gauge_b)});
+                  if (t >= next_dem_sample)
+                    {
+                      record_dem(t);
+                      next_dem_sample += dem_interval_;
+                    }
+                  while (snapshot < snapshots_.size() && t - t_arrival >= snapshots_[snapshot])
+                    {
+                      const std::string n = std::to_string(snapshot);
+                      write_bar_snapshot((ctx.output_folder / ("incident_bar_" + n + ".vtu")).string(), incident,
+                                         model->wall_spec(wall_in).a.x - incident_.length, t);
+                      write_bar_snapshot((ctx.output_folder / ("transmitted_bar_" + n + ".vtu")).string(), transmitted,
+                                         model->wall_spec(wall_out).a.x, t);
+                      write_snapshot(ctx, *model, t, snapshot++);
+                    }
+                  RunContext::throw_if_stop_requested();
+                  ctx.results.flush_if_due();
+                  output_seconds += seconds_since(out0);
                 }
-              while (snapshot < snapshots_.size() && t - t_arrival >= snapshots_[snapshot])
-                {
-                  const std::string n = std::to_string(snapshot);
-                  write_bar_snapshot((ctx.output_folder / ("incident_bar_" + n + ".vtu")).string(), incident,
-                                     model->wall_spec(wall_in).a.x - incident_.length, t);
-                  write_bar_snapshot((ctx.output_folder / ("transmitted_bar_" + n + ".vtu")).string(), transmitted,
-                                     model->wall_spec(wall_out).a.x, t);
-                  write_snapshot(ctx, *model, t, snapshot++);
-                }
-              RunContext::throw_if_stop_requested();
-              ctx.results.flush_if_due();
-              output_seconds += seconds_since(out0);
+            }
+          catch (const core::RunAborted &)
+            {
+              model->write_cracks(ctx.results); // the cracks so far, beside the flushed series
+              throw;
             }
           const double coupled_seconds = seconds_since(phase2) - output_seconds;
           const auto &timing = coupled->timing();

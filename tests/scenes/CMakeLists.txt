@@ -42,3 +42,12 @@ if(shpb IN_LIST KOLSKY_SCENES AND specimen IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_SOURCE_DIR}/shpb_splitting.prm ${CMAKE_CURRENT_BINARY_DIR}/specimen_file)
   set_tests_properties(scene.specimen_file_round_trip PROPERTIES TIMEOUT 600)
 endif()
+
+# A run stopped by SIGINT keeps the crack log of the bonds broken so far.
+if(brazilian IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.interrupted_run_keeps_its_cracks
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm brazilian cracks_tension,cracks_shear
+            ${CMAKE_CURRENT_BINARY_DIR}/interrupted)
+  set_tests_properties(scene.interrupted_run_keeps_its_cracks PROPERTIES TIMEOUT 400)
+endif()
