@@ -526,22 +526,26 @@ namespace kolsky::dem
       const std::uint8_t *__restrict fix = p_.fixity.data();
       double vmax2 = 0;
       double dissipated = 0;
+      // Branch-free so that it vectorises: a held dof keeps its value by
+      // selection (not by adding zero), exactly as if it were skipped; the
+      // selection masks are made a chunk at a time.
+      constexpr std::size_t chunk = 256;
+      double hx[chunk], hy[chunk], hr[chunk];
+      auto held_mask = [&](std::size_t q0, std::size_t len) {
+        for (std::size_t u = 0; u < len; ++u)
+          {
+            const std::uint8_t f = fix[q0 + u];
+            hx[u] = (f & fix_x) ? 1.0 : 0.0;
+            hy[u] = (f & fix_y) ? 1.0 : 0.0;
+            hr[u] = (f & fix_rotation) ? 1.0 : 0.0;
+          }
+      };
       if (alpha == 0.0)
         {
-          // Branch-free so that it vectorises: a held dof keeps its value by
-          // selection (not by adding zero), exactly as if it were skipped.
-          constexpr std::size_t chunk = 256;
-          double hx[chunk], hy[chunk], hr[chunk];
           for (std::size_t q0 = lo; q0 < hi; q0 += chunk)
             {
               const std::size_t len = std::min(chunk, hi - q0);
-              for (std::size_t u = 0; u < len; ++u)
-                {
-                  const std::uint8_t f = fix[q0 + u];
-                  hx[u] = (f & fix_x) ? 1.0 : 0.0;
-                  hy[u] = (f & fix_y) ? 1.0 : 0.0;
-                  hr[u] = (f & fix_rotation) ? 1.0 : 0.0;
-                }
+              held_mask(q0, len);
               double vm = 0; // max of |v|^2, exact in any order
 #pragma omp simd reduction(max : vm)
               for (std::size_t u = 0; u < len; ++u)
@@ -571,20 +575,12 @@ namespace kolsky::dem
         {
           // PFC local damping: F_d = -alpha |F| sign(v) a component; its work is
           // F_d times the mean velocity of the kick, which is exactly the part of
-          // the kinetic-energy change it causes. Branch-free, as above, so that
-          // quasi-static runs vectorise too.
-          constexpr std::size_t chunk = 256;
-          double hx[chunk], hy[chunk], hr[chunk];
+          // the kinetic-energy change it causes. Branch-free too, so that
+          // quasi-static runs vectorise.
           for (std::size_t q0 = lo; q0 < hi; q0 += chunk)
             {
               const std::size_t len = std::min(chunk, hi - q0);
-              for (std::size_t u = 0; u < len; ++u)
-                {
-                  const std::uint8_t f = fix[q0 + u];
-                  hx[u] = (f & fix_x) ? 1.0 : 0.0;
-                  hy[u] = (f & fix_y) ? 1.0 : 0.0;
-                  hr[u] = (f & fix_rotation) ? 1.0 : 0.0;
-                }
+              held_mask(q0, len);
               double vm = 0, work = 0;
 #pragma omp simd reduction(max : vm) reduction(+ : work)
               for (std::size_t u = 0; u < len; ++u)
