@@ -31,6 +31,22 @@ from kolsky_examples import TABLE3_STRENGTHS, find_kolsky, run_kolsky  # noqa: E
 STATIC = os.path.join(HERE, '../../params/brazilian-granite-static.prm')
 PAPER_STATIC_PA = 13.3e6
 
+def calibrated_scale():
+    """The calibrated file's strength scale: its intergranular tensile strength
+    over Table 3's 23 MPa."""
+    subsection = None
+    with open(STATIC) as f:
+        for raw in f:
+            words = raw.split('#', 1)[0].split()
+            if words[:1] == ['subsection']:
+                subsection = ' '.join(words[1:])
+            elif words[:1] == ['end']:
+                subsection = None
+            elif subsection == 'Intergranular' and words[:3] == ['set', 'Tensile', 'strength']:
+                return float(words[-1]) / 23e6
+    sys.exit('run.py: %s sets no Intergranular/Tensile strength' % STATIC)
+
+
 def collect(folder, name, velocity):
     with open(os.path.join(folder, 'summary.json')) as f:
         s = json.load(f)
@@ -102,7 +118,7 @@ def main():
     for r in rows:
         lines.append('| %s | ' % r['case'] + ' | '.join(fmt % r[key] for key, _, fmt in COLUMNS) + ' |')
     lines += ['', 'Force homogeneity predicts the factor k = 13.3 MPa / %.2f MPa = %.3f; the calibrated file uses '
-              'Table 3 x 1.556.' % (table3, factor)]
+              'Table 3 x %.3f.' % (table3, factor, calibrated_scale())]
     text = '\n'.join(lines) + '\n'
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, 'static.md'), 'w') as f:

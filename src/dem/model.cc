@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <type_traits>
 
 namespace kolsky::dem
 {
@@ -540,80 +541,66 @@ namespace kolsky::dem
             hr[u] = (f & fix_rotation) ? 1.0 : 0.0;
           }
       };
-      if (alpha == 0.0)
-        {
-          for (std::size_t q0 = lo; q0 < hi; q0 += chunk)
-            {
-              const std::size_t len = std::min(chunk, hi - q0);
-              held_mask(q0, len);
-              double vm = 0; // max of |v|^2, exact in any order
-#pragma omp simd reduction(max : vm)
-              for (std::size_t u = 0; u < len; ++u)
-                {
-                  const std::size_t q = q0 + u;
-                  const double hw = h / (ma[q] * in[q]); // one division for h/m and h/I
-                  const double hm = hw * in[q], hi_ = hw * ma[q];
-                  const double nvx = vx[q] + hm * fx[q], nvy = vy[q] + hm * fy[q], nom = om[q] + hi_ * mo[q];
-                  const double ux = hx[u] != 0.0 ? vx[q] : nvx;
-                  const double uy = hy[u] != 0.0 ? vy[q] : nvy;
-                  const double uo = hr[u] != 0.0 ? om[q] : nom;
-                  vx[q] = ux;
-                  vy[q] = uy;
-                  om[q] = uo;
-                  if constexpr (Drift)
-                    {
-                      x[q] += dt * ux;
-                      y[q] += dt * uy;
-                      rot[q] += dt * uo;
-                      vm = max_of(vm, ux * ux + uy * uy);
-                    }
-                }
-              vmax2 = max_of(vmax2, vm);
-            }
-        }
-      else
-        {
-          // PFC local damping: F_d = -alpha |F| sign(v) a component; its work is
-          // F_d times the mean velocity of the kick, which is exactly the part of
-          // the kinetic-energy change it causes. Branch-free too, so that
-          // quasi-static runs vectorise.
-          for (std::size_t q0 = lo; q0 < hi; q0 += chunk)
-            {
-              const std::size_t len = std::min(chunk, hi - q0);
-              held_mask(q0, len);
-              double vm = 0, work = 0;
+      // PFC local damping: F_d = -alpha |F| sign(v) a component; its work is
+      // F_d times the mean velocity of the kick, which is exactly the part of
+      // the kinetic-energy change it causes. Without damping the step keeps
+      // its own arithmetic (one division for h/m and h/I).
+      auto kick_chunks = [&](auto damped) {
+        constexpr bool Damped = decltype(damped)::value;
+        for (std::size_t q0 = lo; q0 < hi; q0 += chunk)
+          {
+            const std::size_t len = std::min(chunk, hi - q0);
+            held_mask(q0, len);
+            double vm = 0, work = 0; // max of |v|^2 (exact in any order), damping work
 #pragma omp simd reduction(max : vm) reduction(+ : work)
-              for (std::size_t u = 0; u < len; ++u)
-                {
-                  const std::size_t q = q0 + u;
-                  const double hm = 1.0 / ma[q] * h, hi_ = 1.0 / in[q] * h;
-                  auto damping = [alpha](double v, double force) {
-                    return v > 0 ? -alpha * std::fabs(force) : (v < 0 ? alpha * std::fabs(force) : 0.0);
-                  };
-                  const double dx = damping(vx[q], fx[q]), dy = damping(vy[q], fy[q]), dr = damping(om[q], mo[q]);
-                  const double nvx = vx[q] + hm * (fx[q] + dx), nvy = vy[q] + hm * (fy[q] + dy),
-                               nom = om[q] + hi_ * (mo[q] + dr);
-                  const double ux = hx[u] != 0.0 ? vx[q] : nvx;
-                  const double uy = hy[u] != 0.0 ? vy[q] : nvy;
-                  const double uo = hr[u] != 0.0 ? om[q] : nom;
-                  work += (hx[u] != 0.0 ? 0.0 : dx * 0.5 * (vx[q] + ux) * h) +
-                          (hy[u] != 0.0 ? 0.0 : dy * 0.5 * (vy[q] + uy) * h) +
-                          (hr[u] != 0.0 ? 0.0 : dr * 0.5 * (om[q] + uo) * h);
-                  vx[q] = ux;
-                  vy[q] = uy;
-                  om[q] = uo;
-                  if constexpr (Drift)
-                    {
-                      x[q] += dt * ux;
-                      y[q] += dt * uy;
-                      rot[q] += dt * uo;
-                      vm = max_of(vm, ux * ux + uy * uy);
-                    }
-                }
-              vmax2 = max_of(vmax2, vm);
-              dissipated -= work;
-            }
-        }
+            for (std::size_t u = 0; u < len; ++u)
+              {
+                const std::size_t q = q0 + u;
+                double nvx, nvy, nom;
+                if constexpr (Damped)
+                  {
+                    const double hm = 1.0 / ma[q] * h, hi_ = 1.0 / in[q] * h;
+                    auto damping = [alpha](double v, double force) {
+                      return v > 0 ? -alpha * std::fabs(force) : (v < 0 ? alpha * std::fabs(force) : 0.0);
+                    };
+                    const double dx = damping(vx[q], fx[q]), dy = damping(vy[q], fy[q]), dr = damping(om[q], mo[q]);
+                    nvx = vx[q] + hm * (fx[q] + dx);
+                    nvy = vy[q] + hm * (fy[q] + dy);
+                    nom = om[q] + hi_ * (mo[q] + dr);
+                    work += (hx[u] != 0.0 ? 0.0 : dx * 0.5 * (vx[q] + nvx) * h) +
+                            (hy[u] != 0.0 ? 0.0 : dy * 0.5 * (vy[q] + nvy) * h) +
+                            (hr[u] != 0.0 ? 0.0 : dr * 0.5 * (om[q] + nom) * h);
+                  }
+                else
+                  {
+                    const double hw = h / (ma[q] * in[q]); // one division for h/m and h/I
+                    const double hm = hw * in[q], hi_ = hw * ma[q];
+                    nvx = vx[q] + hm * fx[q];
+                    nvy = vy[q] + hm * fy[q];
+                    nom = om[q] + hi_ * mo[q];
+                  }
+                const double ux = hx[u] != 0.0 ? vx[q] : nvx;
+                const double uy = hy[u] != 0.0 ? vy[q] : nvy;
+                const double uo = hr[u] != 0.0 ? om[q] : nom;
+                vx[q] = ux;
+                vy[q] = uy;
+                om[q] = uo;
+                if constexpr (Drift)
+                  {
+                    x[q] += dt * ux;
+                    y[q] += dt * uy;
+                    rot[q] += dt * uo;
+                    vm = max_of(vm, ux * ux + uy * uy);
+                  }
+              }
+            vmax2 = max_of(vmax2, vm);
+            dissipated -= work;
+          }
+      };
+      if (alpha == 0.0)
+        kick_chunks(std::false_type{});
+      else
+        kick_chunks(std::true_type{});
       scratch_[2 * b]     = dissipated;
       scratch_[2 * b + 1] = vmax2;
     });

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <numeric>
 
 namespace kolsky::scenes
 {
@@ -132,8 +133,8 @@ namespace kolsky::scenes
       auto platen = [&](double x, double direction, const std::string &name) {
         dem::WallSpec w;
         const double half_length = 0.6 * (disc.y_max - disc.y_min);
-        w.a = {x, disc.centre.y - half_length};
-        w.b = {x, disc.centre.y + half_length};
+        w.a = {x, disc.centre().y - half_length};
+        w.b = {x, disc.centre().y + half_length};
         w.modulus = modulus_;
         w.stiffness_ratio = ratio_;
         w.friction = friction_;
@@ -147,7 +148,7 @@ namespace kolsky::scenes
       const std::size_t right = platen(disc.x_max, -1, "right platen");
       std::vector<dem::StrainGauge> gauges;
       for (const double x : gauge_positions_)
-        gauges.emplace_back(model, dem::Vec2{disc.centre.x + x, disc.centre.y}, gauge_radius_);
+        gauges.emplace_back(model, dem::Vec2{disc.centre().x + x, disc.centre().y}, gauge_radius_);
 
       const double stable = model.stable_time_step();
       double dt = stable;
@@ -293,14 +294,10 @@ namespace kolsky::scenes
                                                       sample_interval_);
       {
         // The paper's static pattern: tensile cracks within 30 degrees of the axis.
-        std::size_t tension = 0, near_axis = 0;
-        for (const auto &c : model.cracks())
-          if (!c.shear)
-            {
-              ++tension;
-              near_axis += c.angle < 30 || c.angle >= 150;
-            }
-        S.set("cracks.tension_within_30deg_of_axis_share", tension ? double(near_axis) / tension : std::nan(""));
+        const auto &hist = cracks.tension_orientation_histogram;
+        const double tension = std::accumulate(hist.begin(), hist.end(), 0.0);
+        const double near_axis = hist[0] + hist[1] + hist[2] + hist[15] + hist[16] + hist[17];
+        S.set("cracks.tension_within_30deg_of_axis_share", tension > 0 ? near_axis / tension : std::nan(""));
       }
 
       // ---- E and nu of the disc from each gauge --------------------------

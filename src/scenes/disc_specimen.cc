@@ -104,8 +104,6 @@ namespace kolsky::scenes
       }
     // A flattened disc is D across its flats' normal, less between them.
     disc.diameter = source.flattening_deg > 0 ? disc.y_max - disc.y_min : disc.x_max - disc.x_min;
-    disc.centre = {0.5 * (disc.x_min + disc.x_max), 0.5 * (disc.y_min + disc.y_max)};
-    disc.face_half_distance = 0.5 * (disc.x_max - disc.x_min);
     ctx.summary.set("specimen.diameter_m", disc.diameter);
     ctx.summary.set("specimen.height_m", disc.y_max - disc.y_min);
     ctx.summary.set("specimen.distance_between_faces_m", disc.x_max - disc.x_min);
@@ -149,15 +147,18 @@ namespace kolsky::scenes
     S.set("cracks.tg_shear_share", double(counts[3]) / total);
     model.write_cracks(ctx.results);
 
-    std::vector<double> radii, widths, distances, hist(18, 0.0);
+    std::vector<double> radii, widths, distances;
+    std::vector<double> &hist = report.tension_orientation_histogram;
+    hist.assign(18, 0.0);
     std::vector<analysis::CrackPoint> points; // about the disc's centre
+    const dem::Vec2 centre = disc.centre();
     double first = INFINITY, first_distance = 0;
     for (const auto &c : cracks)
       {
         report.times.push_back(c.time + time_offset);
         radii.push_back(c.radius);
         widths.push_back(c.width);
-        points.push_back({report.times.back(), c.x - disc.centre.x, c.y - disc.centre.y, c.shear});
+        points.push_back({report.times.back(), c.x - centre.x, c.y - centre.y, c.shear});
         distances.push_back(std::hypot(points.back().x, points.back().y));
         if (!c.shear)
           hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
@@ -199,7 +200,7 @@ namespace kolsky::scenes
 
         // Splitting against crushing: the contact zones apart.
         const analysis::SplittingGeometry geometry{0.5 * disc.diameter,
-                                                   std::min(disc.face_half_distance, 0.5 * disc.diameter),
+                                                   std::min(disc.face_half_distance(), 0.5 * disc.diameter),
                                                    settings.contact_zone_depth * disc.diameter,
                                                    settings.axial_band_half_width * disc.diameter};
         const auto split = analysis::measure_splitting(points, geometry);

@@ -324,7 +324,7 @@ namespace kolsky::scenes
       std::size_t wall_in = 0, wall_out = 0;
       std::vector<dem::StrainGauge> specimen_gauges;
       const double diameter = with_specimen ? disc.diameter : 0.05;
-      const dem::Vec2 disc_centre = disc.centre;
+      const dem::Vec2 disc_centre = disc.centre();
       const double flattening = source_.flattening_deg;
       if (with_specimen)
         {

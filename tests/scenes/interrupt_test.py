@@ -13,15 +13,10 @@ an orientation in [0, 180) degrees.
 """
 import json
 import os
-import shutil
 import signal
-import subprocess
 import sys
-import time
 
-# The writer holds HDF5's file lock; a reader watching a live file must not
-# ask for one (HDF5 reads this when the library starts, so before h5py loads).
-os.environ['HDF5_USE_FILE_LOCKING'] = 'FALSE'
+from live_run import start_and_wait  # sets HDF5_USE_FILE_LOCKING before h5py loads
 import h5py  # noqa: E402
 import numpy  # noqa: E402
 
@@ -40,19 +35,11 @@ def cracks_on_disk(path, series, columns):
 def main():
     kolsky, prm, series, crack_columns, workdir = sys.argv[1:6]
     columns = crack_columns.split(',')
-    shutil.rmtree(workdir, ignore_errors=True)
-    os.makedirs(workdir)
-    folder = os.path.join(workdir, 'results')
-    run = subprocess.Popen([kolsky, prm, '--set', 'Output/Folder=' + folder, '--set', 'Output/Flush interval=0.2'],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    h5 = os.path.join(folder, 'run.h5')
-    deadline = time.time() + 300
-    while time.time() < deadline and run.poll() is None and cracks_on_disk(h5, series, columns) == 0:
-        time.sleep(0.1)
-    if run.poll() is not None:
-        print(run.stdout.read().decode())
+    started = start_and_wait(kolsky, prm, workdir, lambda h5: cracks_on_disk(h5, series, columns) > 0)
+    if started is None:
         print('FAILED: the scene ended before it could be interrupted (make it longer)')
         return 1
+    run, folder, h5 = started
     counted = cracks_on_disk(h5, series, columns)
     run.send_signal(signal.SIGINT)
     output = run.communicate(timeout=120)[0].decode()

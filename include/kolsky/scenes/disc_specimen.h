@@ -40,9 +40,12 @@ namespace kolsky::scenes
     std::unique_ptr<dem::Model> model;
     std::size_t grains = 0;
     double x_min = 0, x_max = 0, y_min = 0, y_max = 0; ///< bounding box of the particles [m]
-    double diameter = 0;           ///< D of the stress formula (across the flats' normal if flattened) [m]
-    dem::Vec2 centre{0.0, 0.0};    ///< bounding-box centre [m]
-    double face_half_distance = 0; ///< the loaded faces sit at x = centre +- this [m]
+    double diameter = 0; ///< D of the stress formula (across the flats' normal if flattened) [m]
+
+    /// The bounding-box centre [m].
+    dem::Vec2 centre() const { return {0.5 * (x_min + x_max), 0.5 * (y_min + y_max)}; }
+    /// The loaded faces sit at x = centre().x +- this [m].
+    double face_half_distance() const { return 0.5 * (x_max - x_min); }
   };
 
   /// Builds (or loads and, when flattened, cuts) the disc into a new model
@@ -64,6 +67,7 @@ namespace kolsky::scenes
   struct CrackReport
   {
     std::vector<double> times;   ///< crack times on the scene's clock (DEM time + time_offset) [s]
+    std::vector<double> tension_orientation_histogram; ///< tensile cracks per 10 deg from the loading axis
     double splitting_initiation_time = std::numeric_limits<double>::infinity(); ///< same clock [s]
   };
 
