@@ -14,7 +14,7 @@ non-homogeneous parts (contacts that form during loading, the finite platen
 speed) leave. --velocities adds runs at other platen speeds: the strength
 must not depend on the speed when the loading is quasi-static.
 
-usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--velocities 0.25,0.1] [--threads N]
+usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--velocities 0.25,0.05] [--threads N]
                                [--report-only]
 
 Writes FOLDER/static.md and FOLDER/static.csv.
@@ -31,9 +31,8 @@ from kolsky_examples import TABLE3_STRENGTHS, find_kolsky, run_kolsky  # noqa: E
 STATIC = os.path.join(HERE, '../../params/brazilian-granite-static.prm')
 PAPER_STATIC_PA = 13.3e6
 
-def calibrated_scale():
-    """The calibrated file's strength scale: its intergranular tensile strength
-    over Table 3's 23 MPa."""
+def static_file_value(section, entry):
+    """A number the static file sets: `set ENTRY = VALUE` in subsection SECTION."""
     subsection = None
     with open(STATIC) as f:
         for raw in f:
@@ -42,9 +41,23 @@ def calibrated_scale():
                 subsection = ' '.join(words[1:])
             elif words[:1] == ['end']:
                 subsection = None
-            elif subsection == 'Intergranular' and words[:3] == ['set', 'Tensile', 'strength']:
-                return float(words[-1]) / 23e6
-    sys.exit('run.py: %s sets no Intergranular/Tensile strength' % STATIC)
+            elif subsection == section and words[:1] == ['set'] and ' '.join(words[1:]).split('=')[0].strip() == entry:
+                return float(words[-1])
+    sys.exit('run.py: %s sets no %s/%s' % (STATIC, section, entry))
+
+
+def calibrated_scale():
+    """The calibrated file's strength scale: its intergranular tensile strength
+    over Table 3's 23 MPa."""
+    return static_file_value('Intergranular', 'Tensile strength') / 23e6
+
+
+def speed_overrides(velocity):
+    """Platen speed, and a maximum time scaled with the closing it allows: the
+    file's maximum time is for its own speed."""
+    file_velocity = static_file_value('Platens', 'Velocity')
+    file_time = static_file_value('Integration', 'Maximum time')
+    return ['Platens/Velocity=%g' % velocity, 'Integration/Maximum time=%g' % (file_time * file_velocity / velocity)]
 
 
 def collect(folder, name, velocity):
@@ -97,7 +110,7 @@ def main():
     try:
         velocities = [float(v) for v in args.velocities.split(',') if v]
     except ValueError:
-        sys.exit('run.py: --velocities: expected comma-separated speeds in m/s, e.g. 0.25,0.1')
+        sys.exit('run.py: --velocities: expected comma-separated speeds in m/s, e.g. 0.25,0.05')
     kolsky = None if args.report_only else find_kolsky(args.kolsky)
     cases = [('table3-strengths', velocities[0], TABLE3_STRENGTHS)]
     cases += [('calibrated', v, []) for v in velocities]
@@ -105,7 +118,7 @@ def main():
     for name, v, overrides in cases:
         folder = os.path.join(args.out, 'runs', '%s-v%g' % (name, v))
         if kolsky:
-            run_kolsky(kolsky, STATIC, folder, overrides + ['Platens/Velocity=%g' % v], args.threads)
+            run_kolsky(kolsky, STATIC, folder, overrides + speed_overrides(v), args.threads)
         rows.append(collect(folder, name, v))
 
     table3 = rows[0]['strength_MPa']

@@ -44,7 +44,8 @@ CASES = {
 }
 
 PAPER = {'particles': 68693, 'grains': 2052, 'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'strain_rate_s': 9.0,
-         'xi_window_us': '50-106', 'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
+         'xi_window_us': '50-106', 'sg1_rupture_us': 80, 'sg2_rupture_us': 91, 'sg3_rupture_us': 91,
+         'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
          'tg_tension_share': '0.25 static, 0.46 at 12.5 /s',
          'splitting_start_x_mm': 'near 0 ("initiated from the middle part")'}
 
@@ -64,11 +65,19 @@ def disc_transit(folder):
     return float(t[np.argmax(f_out > level)] - t[np.argmax(f_in > level)]), float(f_in.max())
 
 
+def gauge_time(s, g, key):
+    """A specimen gauge's time in us, NaN when the run did not find it."""
+    value = s.get('specimen_gauges', {}).get('SG%d' % g, {}).get(key)
+    return value * 1e6 if isinstance(value, (int, float)) else float('nan')
+
+
 def collect(folder, name, what):
     with open(os.path.join(folder, 'summary.json')) as f:
         s = json.load(f)
     transit, f_in_max = disc_transit(folder)
     cracks = s.get('cracks', {})
+    macro = cracks.get('macro_crack')  # a sentence when the disc did not split
+    macro = macro if isinstance(macro, dict) else {}
     diameter = s['specimen']['diameter_m']
     return {
         'case': name, 'what': what,
@@ -79,7 +88,10 @@ def collect(folder, name, what):
         'strain_rate_s': s['strain_rate_per_s'],
         'xi_window_us': '%.0f-%.0f' % tuple(x * 1e6 for x in s['equilibrium_window_xi_s']),
         'crack_velocity_m_s': s.get('crack_velocity_m_per_s', float('nan')),
+        'crack_velocity_sg3_m_s': s.get('crack_velocity_sg1_sg3_m_per_s', float('nan')),
         'crack_velocity_cracks_m_s': s.get('crack_velocity_from_first_cracks_m_per_s', float('nan')),
+        'crack_velocity_macro_m_s': s.get('crack_velocity_from_macro_crack_m_per_s', float('nan')),
+        **{'sg%d_rupture_us' % g: gauge_time(s, g, 'rupture_time_s') for g in (1, 2, 3)},
         'gauge_warning': 'yes' if 'warning' in s.get('specimen_gauges', {}) else 'no',
         'ig_tension_share': cracks.get('ig_tension_share', float('nan')),
         'tg_tension_share': cracks.get('tg_tension_share', float('nan')),
@@ -89,6 +101,8 @@ def collect(folder, name, what):
         'central_tension_cracks': cracks.get('central_tension_count', 0),
         'splitting_start_x_mm': cracks.get('splitting_initiation_x_m', float('nan')) * 1e3,
         'splitting_early_abs_x_mm': cracks.get('splitting_early_median_abs_x_m', float('nan')) * 1e3,
+        'macro_first_x_mm': macro.get('first_x_m', float('nan')) * 1e3,
+        'macro_nucleation_abs_x_mm': macro.get('nucleation_median_abs_x_m', float('nan')) * 1e3,
         'axial_band_concentration': cracks.get('axial_band_concentration', float('nan')),
         'reflected_peak_ratio': s['three_wave']['reflected_peak_ratio'],
         'face_force_peak_kN': f_in_max / 1e3,
@@ -101,15 +115,21 @@ def collect(folder, name, what):
 
 COLUMNS = [('particles', 'particles', '%d'), ('grains', 'grains', '%d'), ('peak_MPa', 'peak sigma [MPa]', '%.2f'), ('time_of_peak_us', 'time of peak [us]', '%.1f'),
            ('stress_rate_GPa_s', 'stress rate [GPa/s]', '%.1f'), ('strain_rate_s', 'strain rate [1/s]', '%.2f'),
-           ('xi_window_us', 'window of xi within 5 % [us]', '%s'), ('crack_velocity_m_s', 'crack velocity SG1-SG2 [m/s]', '%.0f'),
-           ('crack_velocity_cracks_m_s', 'the same from the first cracks inside the gauges [m/s]', '%.0f'),
-           ('gauge_warning', 'a gauge ruptured with no bond inside it broken (the run warns)', '%s'),
+           ('xi_window_us', 'window of xi within 5 % [us]', '%s'),
+           ('sg1_rupture_us', 'SG1 (centre) ruptures at [us]', '%.1f'), ('sg2_rupture_us', 'SG2 (x = +12.5 mm) ruptures at [us]', '%.1f'),
+           ('sg3_rupture_us', 'SG3 (x = -12.5 mm) ruptures at [us]', '%.1f'),
+           ('crack_velocity_m_s', 'crack velocity SG1-SG2 [m/s]', '%.0f'), ('crack_velocity_sg3_m_s', 'crack velocity SG1-SG3 [m/s]', '%.0f'),
+           ('crack_velocity_cracks_m_s', 'SG1-SG2 from the first tensile cracks inside the gauges [m/s]', '%.0f'),
+           ('crack_velocity_macro_m_s', 'SG1-SG2 from the macro crack\'s arrival inside the gauges [m/s]', '%.0f'),
+           ('gauge_warning', 'a gauge left its elastic response with no bond inside it broken (the run warns)', '%s'),
            ('ig_tension_share', 'IG tension share', '%.2f'), ('tg_tension_share', 'TG tension share', '%.2f'),
            ('cracks', 'micro-cracks', '%d'), ('first_crack_from_centre_mm', 'first crack from centre [mm]', '%.1f'),
            ('contact_zone_cracks', 'cracks in the contact zones (within D/10 of a face)', '%d'),
            ('central_tension_cracks', 'tensile cracks within R/2 of the centre', '%d'),
            ('splitting_start_x_mm', 'splitting crack starts at x [mm] (first tensile crack outside the zones)', '%.1f'),
            ('splitting_early_abs_x_mm', 'median abs(x) of its first tenth [mm]', '%.1f'),
+           ('macro_first_x_mm', 'macro crack (between the two halves): first broken bond at x [mm]', '%.1f'),
+           ('macro_nucleation_abs_x_mm', 'median abs(x) of the macro crack\'s first tenth [mm]', '%.1f'),
            ('axial_band_concentration', 'tensile cracks in abs(y) < D/10 over its area share', '%.2f'),
            ('reflected_peak_ratio', 'reflected / incident peak', '%.3f'),
            ('face_force_peak_kN', 'incident face force peak [kN]', '%.2f'),

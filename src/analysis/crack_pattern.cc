@@ -78,4 +78,88 @@ namespace kolsky::analysis
     std::tie(p.early_median_abs_x, p.early_count) = median_of_earliest(outside_time, outside_abs_x);
     return p;
   }
+
+  MacroCrack measure_macro_crack(const std::vector<CrackPoint> &cracks, const std::vector<std::uint32_t> &first,
+                                 const std::vector<std::uint32_t> &second,
+                                 const std::vector<std::pair<std::uint32_t, std::uint32_t>> &intact_bonds,
+                                 const std::vector<std::uint32_t> &fragment_of,
+                                 const std::vector<double> &fragment_volume, unsigned band, double min_share)
+  {
+    if (first.size() != cracks.size() || second.size() != cracks.size())
+      throw std::invalid_argument("measure_macro_crack: one particle pair is needed per crack");
+    MacroCrack m;
+    double total = 0;
+    for (const double v : fragment_volume)
+      total += v;
+    if (fragment_volume.size() < 2 || !(fragment_volume[1] >= min_share * total))
+      {
+        m.why_not = "the disc did not split: its second-largest fragment holds less than " +
+                    std::to_string(min_share) + " of its volume";
+        return m;
+      }
+
+    // The original bond graph, and each particle's hops from either half
+    // (counted up to band + 1: farther is "far").
+    const std::size_t n = fragment_of.size();
+    std::vector<std::vector<std::uint32_t>> neighbours(n);
+    const auto link = [&](std::uint32_t a, std::uint32_t b) {
+      if (a < n && b < n)
+        neighbours[a].push_back(b), neighbours[b].push_back(a);
+    };
+    for (const auto &[a, b] : intact_bonds)
+      link(a, b);
+    for (std::size_t k = 0; k < cracks.size(); ++k)
+      link(first[k], second[k]);
+    const unsigned far = band + 1;
+    const auto hops_from = [&](std::uint32_t fragment) {
+      std::vector<unsigned> hops(n, far);
+      std::vector<std::uint32_t> front;
+      for (std::uint32_t p = 0; p < n; ++p)
+        if (fragment_of[p] == fragment)
+          hops[p] = 0, front.push_back(p);
+      for (unsigned h = 1; h < far && !front.empty(); ++h)
+        {
+          std::vector<std::uint32_t> next;
+          for (const std::uint32_t p : front)
+            for (const std::uint32_t q : neighbours[p])
+              if (hops[q] > h)
+                hops[q] = h, next.push_back(q);
+          front.swap(next);
+        }
+      return hops;
+    };
+    const auto h0 = hops_from(0), h1 = hops_from(1);
+
+    std::vector<double> time, abs_x;
+    std::size_t tension = 0;
+    const CrackPoint *earliest = nullptr;
+    for (std::size_t k = 0; k < cracks.size(); ++k)
+      {
+        const std::uint32_t a = first[k], b = second[k];
+        // One end on each side: a crack inside either half is a branch, and
+        // one whose both ends sit beside the same half is not between them.
+        if (a >= n || b >= n || fragment_of[a] == fragment_of[b] || std::min(h0[a] + h1[b], h1[a] + h0[b]) > band)
+          continue;
+        const CrackPoint &c = cracks[k];
+        m.members.push_back(k);
+        time.push_back(c.time);
+        abs_x.push_back(std::abs(c.x));
+        tension += !c.shear;
+        if (!earliest || c.time < earliest->time)
+          earliest = &c;
+      }
+    if (!earliest)
+      {
+        m.why_not = "no broken bond lies between the two largest fragments";
+        return m;
+      }
+    m.found = true;
+    m.count = time.size();
+    m.tension_share = double(tension) / double(m.count);
+    m.first_time = earliest->time;
+    m.first_x = earliest->x;
+    m.first_y = earliest->y;
+    std::tie(m.nucleation_median_abs_x, m.nucleation_count) = median_of_earliest(time, abs_x);
+    return m;
+  }
 } // namespace kolsky::analysis

@@ -26,6 +26,74 @@ namespace kolsky::analysis
     setup.equilibrium_tolerance = prm.get_double("Equilibrium tolerance");
   }
 
+  void GaugeRuptureParameters::declare(core::ParameterSet &prm)
+  {
+    auto section = prm.subsection("Specimen gauge rupture");
+    prm.declare("Departure", "0.25", Double(1e-3, 10),
+                "A specimen gauge has ruptured when its strain across the axis first exceeds (1 + this) times its "
+                "own elastic strain C sigma(t): the rise a crack opening under the gauge adds (the paper reads "
+                "its rupture times off that rise).");
+    prm.declare("Fit range", "0.1, 0.5", dealii::Patterns::List(Double(0, 1), 2, 2),
+                "The gauge's compliance C (eps = C sigma) is fitted over the loading before the peak between these "
+                "two fractions of the peak stress.");
+    prm.declare("Search from", "0.2", Double(0, 0.99),
+                "Rupture is looked for while sigma is at least this fraction of the peak, from the rise until the "
+                "disc unloads past the peak (below it the elastic strain is small and its noise a large part of it, "
+                "and an unloaded disc rings).");
+  }
+
+  GaugeRuptureSettings GaugeRuptureParameters::parse(const core::ParameterSet &prm)
+  {
+    auto section = prm.subsection("Specimen gauge rupture");
+    GaugeRuptureSettings s;
+    s.departure = prm.get_double("Departure");
+    const auto range = prm.get_double_list("Fit range");
+    prm.require(range[0] < range[1], "Fit range", "expected two fractions of the peak in increasing order, e.g. 0.1, 0.5");
+    s.fit_low = range[0];
+    s.fit_high = range[1];
+    s.search_from = prm.get_double("Search from");
+    return s;
+  }
+
+  std::vector<double> write_specimen_gauge_ruptures(io::Summary &S, const std::vector<double> &positions,
+                                                    const std::vector<double> &time,
+                                                    const std::vector<std::vector<double>> &strain,
+                                                    const std::vector<double> &stress,
+                                                    const GaugeRuptureSettings &settings)
+  {
+    std::vector<double> rupture(positions.size(), std::nan(""));
+    for (std::size_t g = 0; g < positions.size() && g < strain.size(); ++g)
+      {
+        const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
+        const auto r = gauge_rupture(time, strain[g], stress, settings);
+        S.set(key + "position_m", positions[g]);
+        S.set(key + "rupture_fit_samples", r.fit_samples);
+        if (r.compliance != 0)
+          {
+            S.set(key + "compliance_per_Pa", r.compliance);
+            S.set(key + "compliance_fit_relative_rms", r.fit_relative_rms);
+          }
+        if (r.found)
+          rupture[g] = r.time;
+        else
+          S.set(key + "rupture", "not found: " + r.why_not);
+        S.set(key + "rupture_time_s", rupture[g]);
+      }
+    if (!rupture.empty())
+      S.set("crack_initiation_time_s", rupture[0]);
+    const std::pair<const char *, const char *> keys[] = {{"crack_velocity_m_per_s", "crack_velocity_note"},
+                                                          {"crack_velocity_sg1_sg3_m_per_s", "crack_velocity_sg1_sg3_note"}};
+    for (std::size_t g = 1; g < rupture.size() && g < 3; ++g)
+      {
+        const double v = crack_velocity(positions[g] - positions[0], rupture[0], rupture[g]);
+        S.set(keys[g - 1].first, v);
+        if (std::isnan(v) && std::isfinite(rupture[0]) && std::isfinite(rupture[g]))
+          S.set(keys[g - 1].second, "SG" + std::to_string(g + 1) + " ruptured before SG1 (or with it): the crack did "
+                                    "not run from SG1 to SG" + std::to_string(g + 1));
+      }
+    return rupture;
+  }
+
   void write_three_wave(const ThreeWaveResult &r, io::ResultsFile &results, io::Summary &summary)
   {
     auto &series = results.create_series("three_wave", {{"time", "s"},

@@ -38,7 +38,11 @@ namespace kolsky::scenes
           prm.declare("Active arms", "1", Selection("1|2|4"),
                       "Active gauges in the Wheatstone bridge: 1 quarter, 2 half, 4 full; eps = 4 V / (N GF V_ex G).");
           prm.declare("Compression sign", "negative", Selection("negative|positive"),
-                      "Sign of a compressive wave in the record; 'positive' flips both signals.");
+                      "Sign of a compressive wave in the record; 'positive' flips every signal.");
+          prm.declare("Specimen gauge columns", "", Anything(),
+                      "Columns of the specimen gauges SG1, SG2, ... glued across the loading axis (numbers or "
+                      "header names, comma-separated; empty for none), on the record's clock and in its units "
+                      "and bridge conversion, tension positive.");
         }
         {
           auto bars = prm.subsection("Bars");
@@ -55,8 +59,12 @@ namespace kolsky::scenes
           prm.declare("Diameter", "0.05", Double(0), "Disc diameter D, m.");
           prm.declare("Thickness", "0.015", Double(0), "Disc thickness t, m.");
           prm.declare("Static modulus", "42.3e9", Double(0), "Static Young's modulus E_s for the strain rate, Pa.");
+          prm.declare("Gauge positions", "0, 0.0125, -0.0125", dealii::Patterns::List(Double()),
+                      "x of the specimen gauges SG1, SG2, ... on the loading axis (disc centre at 0), m; one per "
+                      "specimen gauge column.");
         }
         analysis::ThreeWaveParameters::declare(prm);
+        analysis::GaugeRuptureParameters::declare(prm);
       }
 
       void parse_parameters(const core::ParameterSet &prm) override
@@ -75,6 +83,10 @@ namespace kolsky::scenes
           gain_ = prm.get_positive("Amplifier gain");
           arms_ = unsigned(prm.get_integer("Active arms"));
           sign_ = prm.get("Compression sign") == "positive" ? -1.0 : 1.0;
+          specimen_gauges_.clear();
+          if (!prm.get("Specimen gauge columns").empty())
+            for (const std::string &column : prm.get_list("Specimen gauge columns"))
+              specimen_gauges_.push_back(table_.column_index(column, file_));
           const auto &t = table_.columns[time_];
           for (std::size_t i = 1; i < t.size(); ++i)
             if (!(t[i] > t[i - 1]))
@@ -86,6 +98,11 @@ namespace kolsky::scenes
           setup_.specimen_diameter = prm.get_positive("Diameter");
           setup_.specimen_thickness = prm.get_positive("Thickness");
           setup_.static_modulus = prm.get_positive("Static modulus");
+          gauge_positions_ = prm.get_double_list("Gauge positions");
+          if (!specimen_gauges_.empty())
+            prm.require(gauge_positions_.size() == specimen_gauges_.size(), "Gauge positions",
+                        "expected one position for each of the " + std::to_string(specimen_gauges_.size()) +
+                          " Record/Specimen gauge columns");
         }
         {
           auto bars = prm.subsection("Bars");
@@ -100,6 +117,7 @@ namespace kolsky::scenes
           setup_.gauge_b_to_specimen = prm.get_positive("Gauge B to specimen");
         }
         analysis::ThreeWaveParameters::parse(prm, setup_);
+        rupture_ = analysis::GaugeRuptureParameters::parse(prm);
       }
 
       void run(RunContext &context) override
@@ -128,6 +146,8 @@ namespace kolsky::scenes
             throw core::InputError(file_ + ": " + e.what());
           }
         analysis::write_three_wave(result, context.results, context.summary);
+        if (!specimen_gauges_.empty())
+          write_specimen_gauges(record, result, scale, context);
         context.summary.set("record.file", file_);
         context.summary.set("record.samples", record.time.size());
         context.summary.set("record.sample_interval_s", dt * time_scale_);
@@ -139,6 +159,37 @@ namespace kolsky::scenes
       }
 
     private:
+      /// The specimen gauges on the faces' clock: a sample taken at record
+      /// time t belongs to face time t - t_front - L_A / c, when the stress
+      /// the three-wave analysis gives acted on the disc.
+      void write_specimen_gauges(const analysis::GaugeRecord &record, const analysis::ThreeWaveResult &waves,
+                                 double scale, RunContext &context) const
+      {
+        const double shift = waves.gauge_a_front_time +
+                             setup_.gauge_a_to_specimen / setup_.incident_bar.wave_speed();
+        const double dt = waves.time.size() > 1 ? waves.time[1] - waves.time[0] : 0;
+        std::vector<double> time, stress;
+        std::vector<std::vector<double>> strain(specimen_gauges_.size());
+        for (std::size_t i = 0; i < record.time.size(); ++i)
+          {
+            const double tau = record.time[i] - shift;
+            if (tau < 0 || dt <= 0 || tau > waves.time.back())
+              continue;
+            const std::size_t k = std::min(std::size_t(tau / dt), waves.time.size() - 2);
+            const double w = (tau - waves.time[k]) / dt;
+            time.push_back(tau);
+            stress.push_back((1 - w) * waves.tensile_stress[k] + w * waves.tensile_stress[k + 1]);
+            for (std::size_t g = 0; g < specimen_gauges_.size(); ++g)
+              strain[g].push_back(sign_ * scale * table_.columns[specimen_gauges_[g]][i]);
+          }
+        const auto rupture = analysis::write_specimen_gauge_ruptures(context.summary, gauge_positions_, time, strain,
+                                                                     stress, rupture_);
+        std::cout << "specimen gauges: ruptured at";
+        for (std::size_t g = 0; g < rupture.size(); ++g)
+          std::cout << (g ? ", " : " ") << "SG" << g + 1 << " " << rupture[g] * 1e6 << " us";
+        std::cout << " after the front reached the face" << std::endl;
+      }
+
       std::string file_;
       core::CsvTable table_;
       std::size_t time_ = 0, incident_ = 1, transmitted_ = 2;
@@ -146,6 +197,9 @@ namespace kolsky::scenes
       unsigned arms_ = 1;
       bool volts_ = false;
       analysis::ThreeWaveSetup setup_;
+      std::vector<std::size_t> specimen_gauges_;
+      std::vector<double> gauge_positions_;
+      analysis::GaugeRuptureSettings rupture_;
     };
   } // namespace
 

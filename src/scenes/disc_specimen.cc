@@ -120,6 +120,10 @@ namespace kolsky::scenes
     prm.declare("Axial band half-width", "0.1", Double(0, 0.5),
                 "Half-width of the band |y| < h D along the loading axis in which a splitting crack's tensile "
                 "cracks gather; its share is set beside the band's share of the area.");
+    prm.declare("Macro crack band", "1", dealii::Patterns::Integer(0, 100),
+                "The macro crack is the set of broken bonds between the two largest fragments at the end; a bond "
+                "counts when one end is within this many bond hops of one half and the other of the other half "
+                "(0: broken straight between them; 1 also takes a particle that broke loose between them).");
   }
 
   void CrackPatternSettings::parse(const core::ParameterSet &prm)
@@ -127,6 +131,7 @@ namespace kolsky::scenes
     auto s = prm.subsection("Crack pattern");
     contact_zone_depth = prm.get_double("Contact zone depth");
     axial_band_half_width = prm.get_positive("Axial band half-width");
+    macro_crack_band = unsigned(prm.get_integer("Macro crack band"));
   }
 
   CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const DiscSpecimen &disc,
@@ -239,6 +244,27 @@ namespace kolsky::scenes
     S.set("fragments.d50_m3", fragments.d50);
     ctx.results.write_vector("/dem/fragments/sorted_size", fragments.sorted_size, "m^3");
     ctx.results.write_vector("/dem/fragments/passing_fraction", fragments.passing_fraction, "1");
+
+    // The crack the disc split along, and where it began.
+    std::vector<std::uint32_t> first_particle, second_particle;
+    for (const auto &crack : cracks)
+      first_particle.push_back(crack.i), second_particle.push_back(crack.j);
+    report.macro_crack = analysis::measure_macro_crack(points, first_particle, second_particle, bonds,
+                                                       fragments.fragment_of, fragments.size,
+                                                       settings.macro_crack_band);
+    const auto &m = report.macro_crack;
+    if (m.found)
+      {
+        S.set("cracks.macro_crack.count", m.count);
+        S.set("cracks.macro_crack.tension_share", m.tension_share);
+        S.set("cracks.macro_crack.first_time_s", m.first_time);
+        S.set("cracks.macro_crack.first_x_m", m.first_x);
+        S.set("cracks.macro_crack.first_y_m", m.first_y);
+        S.set("cracks.macro_crack.nucleation_median_abs_x_m", m.nucleation_median_abs_x);
+        S.set("cracks.macro_crack.nucleation_count", m.nucleation_count);
+      }
+    else
+      S.set("cracks.macro_crack", "not found: " + m.why_not);
     return report;
   }
 

@@ -85,7 +85,7 @@ namespace kolsky::scenes
       double lateral = 0;                  // m (2D models)
       std::vector<double> specimen_positions{0.0, 12.5e-3, -12.5e-3}; // x of SG1..SG3, m
       double specimen_radius = 2e-3;       // m
-      double rupture_strain = 5e-4;
+      analysis::GaugeRuptureSettings rupture;
     };
 
     class ShpbScene : public Scene
@@ -142,9 +142,7 @@ namespace kolsky::scenes
           prm.declare("Specimen gauge positions", "0, 0.0125, -0.0125", List(Double()),
                       "x of the specimen gauges SG1, SG2, ... on the loading axis (disc centre at 0), m.");
           prm.declare("Specimen gauge radius", "2e-3", Double(0), "Radius of each gauge's measurement circle, m.");
-          prm.declare("Rupture strain", "5e-4", Double(0),
-                      "A specimen gauge has ruptured when its transverse strain eps_yy first exceeds this; the crack "
-                      "velocity is SG1 -> SG2 distance over the time between their ruptures.");
+
         }
         {
           auto s = prm.subsection("Fields");
@@ -156,6 +154,7 @@ namespace kolsky::scenes
         }
         CrackPatternSettings::declare(prm);
         analysis::ThreeWaveParameters::declare(prm);
+        analysis::GaugeRuptureParameters::declare(prm);
       }
 
       void parse_parameters(const core::ParameterSet &prm) override
@@ -193,7 +192,6 @@ namespace kolsky::scenes
           sample_interval_ = prm.get_positive("Sample interval");
           gauges_.specimen_positions = prm.get_double_list("Specimen gauge positions");
           gauges_.specimen_radius = prm.get_positive("Specimen gauge radius");
-          gauges_.rupture_strain = prm.get_positive("Rupture strain");
         }
         {
           auto s = prm.subsection("Fields");
@@ -203,6 +201,7 @@ namespace kolsky::scenes
         }
         crack_pattern_.parse(prm);
         analysis::ThreeWaveParameters::parse(prm, setup_);
+        gauges_.rupture = analysis::GaugeRuptureParameters::parse(prm);
         if (pulse_.striker())
           {
             auto s = prm.subsection("Pulse");
@@ -683,24 +682,40 @@ namespace kolsky::scenes
           const std::vector<double> &ct = crack_report.times;
           const double elastic_until = crack_report.splitting_initiation_time; // the splitting crack's start
 
-          // Specimen gauges: rupture times and the crack velocity SG1 -> SG2.
-          std::vector<double> rupture(specimen_gauges.size());
-          for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
-            rupture[g] = analysis::first_crossing(sg_time, sg_strain[g], gauges_.rupture_strain);
+          // Specimen gauges: rupture times, as the lab reads them off the
+          // gauges' own signals, and the crack velocity SG1 -> SG2.
+          std::vector<double> gauge_x, disc_stress;
+          for (const double x : gauges_.specimen_positions)
+            gauge_x.push_back(x - disc_centre.x);
+          for (std::size_t i = 0; i < direct_time.size(); ++i)
+            disc_stress.push_back((direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness));
+          const auto rupture = analysis::write_specimen_gauge_ruptures(S, gauge_x, sg_time, sg_strain, disc_stress,
+                                                                       gauges_.rupture);
           // What the lab gauge cannot see: the first tensile crack inside
-          // each gauge circle, the crack's true arrival.
-          std::vector<double> first_crack(specimen_gauges.size(), INFINITY);
+          // each gauge circle, the crack's true arrival, and the first bond
+          // of the macro crack (the one the disc split along) there.
+          const auto first_inside_gauges = [&](const std::vector<std::size_t> &which) {
+            std::vector<double> first(specimen_gauges.size(), INFINITY);
+            for (const std::size_t k : which)
+              for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
+                if (std::hypot(cracks[k].x - specimen_gauges[g].centre().x,
+                               cracks[k].y - specimen_gauges[g].centre().y) < gauges_.specimen_radius)
+                  first[g] = std::min(first[g], ct[k]);
+            return first;
+          };
+          std::vector<std::size_t> tensile;
           for (std::size_t k = 0; k < cracks.size(); ++k)
-            for (std::size_t g = 0; g < specimen_gauges.size(); ++g)
-              if (!cracks[k].shear && std::hypot(cracks[k].x - specimen_gauges[g].centre().x,
-                                                 cracks[k].y - specimen_gauges[g].centre().y) < gauges_.specimen_radius)
-                first_crack[g] = std::min(first_crack[g], ct[k]);
+            if (!cracks[k].shear)
+              tensile.push_back(k);
+          const auto first_crack = first_inside_gauges(tensile);
+          const auto macro_arrival = first_inside_gauges(crack_report.macro_crack.members);
           std::string early_gauges;
           for (std::size_t g = 0; g < rupture.size(); ++g)
             {
               const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
-              S.set(key + "rupture_time_s", rupture[g]);
               S.set(key + "first_crack_time_s", std::isfinite(first_crack[g]) ? first_crack[g] : std::nan(""));
+              if (crack_report.macro_crack.found)
+                S.set(key + "macro_crack_arrival_s", std::isfinite(macro_arrival[g]) ? macro_arrival[g] : std::nan(""));
               // A crack's own strain field runs ahead of it: allow the time a
               // crack at 1000 m/s (the paper's speed) takes to cross the circle.
               const double lead = gauges_.specimen_radius / 1000.0;
@@ -710,20 +725,19 @@ namespace kolsky::scenes
           if (!early_gauges.empty())
             {
               const std::string warning =
-                early_gauges + " reached the rupture strain while no bond inside had broken: the disc's elastic strain "
-                               "exceeds Gauges/Rupture strain, so the strain-based rupture times and crack velocity "
-                               "measure stiffness, not cracking; raise the rupture strain or use the first-crack times";
+                early_gauges + " left their elastic response while no bond inside had broken: a crack outside the "
+                               "gauge circle, or the disc's own nonlinearity, raised the strain; the rupture times "
+                               "and crack velocity then do not time a crack crossing the gauge";
               S.set("specimen_gauges.warning", warning);
               std::cout << "shpb: warning: " << warning << std::endl;
             }
           if (rupture.size() >= 2)
             {
-              const double distance = std::abs(gauges_.specimen_positions[1] - gauges_.specimen_positions[0]);
-              const double dt_r = rupture[1] - rupture[0];
-              S.set("crack_velocity_m_per_s", std::isfinite(dt_r) && dt_r > 0 ? distance / dt_r : std::nan(""));
-              const double dt_c = first_crack[1] - first_crack[0];
               S.set("crack_velocity_from_first_cracks_m_per_s",
-                    std::isfinite(dt_c) && dt_c > 0 ? distance / dt_c : std::nan(""));
+                    analysis::crack_velocity(gauge_x[1] - gauge_x[0], first_crack[0], first_crack[1]));
+              if (crack_report.macro_crack.found)
+                S.set("crack_velocity_from_macro_crack_m_per_s",
+                      analysis::crack_velocity(gauge_x[1] - gauge_x[0], macro_arrival[0], macro_arrival[1]));
             }
 
           // The disc's elastic constants from each gauge on the axis: the
@@ -745,9 +759,6 @@ namespace kolsky::scenes
                   window.push_back(i);
               }
           }
-          std::vector<double> gauge_x;
-          for (const double x : gauges_.specimen_positions)
-            gauge_x.push_back(x - disc_centre.x);
           const auto fit = report_gauge_elasticity(S, gauge_x, gauges_.specimen_radius, diameter, thickness, window,
                                                    direct_force_in, direct_force_out, sg_strain_xx, sg_strain);
           if (fit.measured)

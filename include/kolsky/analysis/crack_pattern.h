@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -53,6 +55,43 @@ namespace kolsky::analysis
   std::pair<double, std::size_t> median_of_earliest(const std::vector<double> &time, const std::vector<double> &value);
 
   SplittingPattern measure_splitting(const std::vector<CrackPoint> &cracks, const SplittingGeometry &geometry);
+
+  /// The macro crack: the broken bonds that separate the two largest
+  /// fragments at the end, i.e. the crack the disc split along. Stray cracks
+  /// that never joined it (under the faces, in a grain that held) are not on
+  /// it, so its earliest cracks say where the splitting crack nucleated.
+  struct MacroCrack
+  {
+    bool found = false;      ///< a split into two fragments, each at least min_share of the disc
+    std::size_t count = 0;   ///< broken bonds on it
+    double tension_share = 0;
+    double first_time = 0, first_x = 0, first_y = 0;
+    /// Median |x| of its earliest tenth (at least five): where it nucleated.
+    double nucleation_median_abs_x = 0;
+    std::size_t nucleation_count = 0;
+    std::vector<std::size_t> members; ///< indices of its cracks in the list measured
+    std::string why_not;
+  };
+
+  /// cracks[k] broke the bond between particles first_particle[k] and
+  /// second_particle[k]; intact_bonds are the bonds left at the end, and
+  /// fragment_of and fragment_volume what find_fragments made of them
+  /// (fragments by decreasing size). The split counts when the second
+  /// fragment holds at least min_share of the total volume.
+  ///
+  /// A crack is on the macro crack when its particles lie in different
+  /// fragments and, counting hops over the original bonds (intact and
+  /// broken), one end's hops from the largest fragment and the other end's
+  /// from the second add up to at most `band`: 0 for a bond broken straight
+  /// between the halves, 1 for a bond between a half and a particle that
+  /// broke loose between them (a split at the particle scale is often a band
+  /// of such particles, not one line).
+  MacroCrack measure_macro_crack(const std::vector<CrackPoint> &cracks, const std::vector<std::uint32_t> &first_particle,
+                                 const std::vector<std::uint32_t> &second_particle,
+                                 const std::vector<std::pair<std::uint32_t, std::uint32_t>> &intact_bonds,
+                                 const std::vector<std::uint32_t> &fragment_of,
+                                 const std::vector<double> &fragment_volume, unsigned band = 1,
+                                 double min_share = 0.1);
 
   /// Area of the part of a disc of radius R with |y| < h and |x| < a (R, h, a
   /// in m; result in m^2).

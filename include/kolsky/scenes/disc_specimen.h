@@ -5,6 +5,7 @@
 // damage and fragment report of a loaded disc. The SHPB scene loads it with
 // bars, the Brazilian scene with platens; both along x.
 
+#include <kolsky/analysis/crack_pattern.h>
 #include <kolsky/analysis/disc_elasticity.h>
 #include <kolsky/dem/model.h>
 #include <kolsky/scenes/scene.h>
@@ -59,6 +60,7 @@ namespace kolsky::scenes
   {
     double contact_zone_depth = 0.1;    ///< fraction of D under each loaded face
     double axial_band_half_width = 0.1; ///< fraction of D
+    unsigned macro_crack_band = 1;      ///< bond hops, see analysis::measure_macro_crack
 
     static void declare(core::ParameterSet &prm);
     void parse(const core::ParameterSet &prm);
@@ -69,6 +71,7 @@ namespace kolsky::scenes
     std::vector<double> times;   ///< crack times on the scene's clock (DEM time + time_offset) [s]
     std::vector<double> tension_orientation_histogram; ///< tensile cracks per 10 deg from the loading axis
     double splitting_initiation_time = std::numeric_limits<double>::infinity(); ///< same clock [s]
+    analysis::MacroCrack macro_crack; ///< times on the same clock; members index the model's crack log
   };
 
   /// The crack log (to run.h5), the shares by class and mode, the

@@ -106,3 +106,48 @@ TEST(CrackPattern, MedianOfTheEarliestTenth)
   EXPECT_TRUE(std::isnan(median_of_earliest({}, {}).first));
   EXPECT_THROW(median_of_earliest({1}, {}), std::invalid_argument);
 }
+
+TEST(MacroCrack, KeepsOnlyTheBondsBetweenTheTwoHalves)
+{
+  // Particles 0-2 form fragment 0 (intact bonds 0-1, 1-2), 3-4 fragment 1
+  // (3-4), 5 broke loose (fragment 2) beside particle 4 only, and 6 broke
+  // loose beside both halves (bonded to 2 and 3 before it broke).
+  const std::vector<std::uint32_t> fragment_of{0, 0, 0, 1, 1, 2, 3};
+  const std::vector<double> volume{3, 2, 0.5, 0.5};
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> intact{{0, 1}, {1, 2}, {3, 4}};
+  // Crack k broke bond (first[k], second[k]).
+  const std::vector<CrackPoint> cracks{{1e-6, -9e-3, 0, true},   // 0-2: inside fragment 0, the earliest
+                                       {5e-6, 2e-3, 0, false},   // 2-3: straight across
+                                       {6e-6, -1e-3, 0, false},  // 4-0: straight across
+                                       {7e-6, 6e-3, 1e-4, true}, // 3-2: straight across, shear
+                                       {2e-6, 8e-3, 0, false},   // 4-5: to a particle beside one half only
+                                       {8e-6, 4e-3, 0, false},   // 2-6: to the particle between the halves
+                                       {9e-6, -7e-3, 0, false}}; // 6-3: the same, on the other side
+  const std::vector<std::uint32_t> first{0, 2, 4, 3, 4, 2, 6}, second{2, 3, 0, 2, 5, 6, 3};
+  const auto m = measure_macro_crack(cracks, first, second, intact, fragment_of, volume);
+  ASSERT_TRUE(m.found);
+  EXPECT_EQ(m.members, (std::vector<std::size_t>{1, 2, 3, 5, 6}));
+  EXPECT_EQ(m.count, 5u);
+  EXPECT_DOUBLE_EQ(m.first_time, 5e-6);
+  EXPECT_DOUBLE_EQ(m.first_x, 2e-3);
+  EXPECT_DOUBLE_EQ(m.tension_share, 0.8);
+  // At least five of the earliest: all five, |x| = 2, 1, 6, 4, 7 mm, median 4 mm.
+  EXPECT_EQ(m.nucleation_count, 5u);
+  EXPECT_DOUBLE_EQ(m.nucleation_median_abs_x, 4e-3);
+  // With no band, only the bonds broken straight between the halves count.
+  const auto line = measure_macro_crack(cracks, first, second, intact, fragment_of, volume, 0);
+  EXPECT_EQ(line.members, (std::vector<std::size_t>{1, 2, 3}));
+}
+
+TEST(MacroCrack, NeedsASplit)
+{
+  const std::vector<CrackPoint> cracks{{1e-6, 0, 0, false}};
+  const std::vector<std::uint32_t> a{0}, b{1};
+  // The second fragment holds 5 % of the volume: a chip, not a split.
+  const auto chip = measure_macro_crack(cracks, a, b, {}, {0, 1}, {19, 1});
+  EXPECT_FALSE(chip.found);
+  EXPECT_NE(chip.why_not.find("did not split"), std::string::npos);
+  EXPECT_FALSE(measure_macro_crack(cracks, a, b, {}, {0, 0}, {20}).found);
+  EXPECT_TRUE(measure_macro_crack(cracks, a, b, {}, {0, 1}, {12, 8}).found);
+  EXPECT_THROW(measure_macro_crack(cracks, a, {}, {}, {0, 1}, {12, 8}), std::invalid_argument);
+}
