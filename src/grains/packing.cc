@@ -206,13 +206,17 @@ namespace kolsky::grains
     const Eigen::Vector2d hext = P.shape.half_extent();
     const double hmax          = hext.maxCoeff();
     const bool round = P.shape.is_disc_like();
+    const Eigen::Vector2d origin = P.front_origin;
     auto depth = [&](const Eigen::Vector2d &q) {
+      const Eigen::Vector2d d = q - origin;
       if (round)
-        return q.norm();
-      return std::max(std::abs(q.x()) / hext.x(), std::abs(q.y()) / hext.y()) * hmax;
+        return d.norm();
+      return std::max(std::abs(d.x()) / hext.x(), std::abs(d.y()) / hext.y()) * hmax;
     };
-    const double limit = (round ? P.shape.radius : hmax) + 2 * D.r_max * (round ? 1.0 : hmax / hext.minCoeff());
-    const double half  = limit + 4 * D.r_max;
+    // The front must pass the whole shape, however far from its start.
+    const double limit = (round ? P.shape.radius : hmax) + 2 * D.r_max * (round ? 1.0 : hmax / hext.minCoeff()) +
+                         (round ? origin.norm() : origin.cwiseAbs().cwiseQuotient(hext).maxCoeff() * hmax);
+    const double half  = limit + origin.cwiseAbs().maxCoeff() + 4 * D.r_max;
     CellGrid grid(half, 2 * D.r_max);
 
     std::vector<Eigen::Vector2d> c;
@@ -321,14 +325,14 @@ namespace kolsky::grains
       }
     const std::uint32_t first_front = std::uint32_t(r.size());
 
-    // Three mutually tangent discs, counter-clockwise: the first front.
+    // Three mutually tangent discs, counter-clockwise, at the front origin: the first front.
     {
       const double r0 = sample_radius(D, rng), r1 = sample_radius(D, rng), r2 = sample_radius(D, rng);
       const Eigen::Vector2d a(0, 0), b(r0 + r1, 0);
       const double d = r0 + r1, da = r0 + r2, db = r1 + r2;
       const double x = (d * d + da * da - db * db) / (2 * d);
       const Eigen::Vector2d p2(x, std::sqrt(std::max(0.0, da * da - x * x)));
-      const Eigen::Vector2d shift = -(a + b + p2) / 3;
+      const Eigen::Vector2d shift = origin - (a + b + p2) / 3;
       const auto i0 = add(a + shift, r0), i1 = add(b + shift, r1), i2 = add(p2 + shift, r2);
       next[i0] = i1, next[i1] = i2, next[i2] = i0;
       prev[i1] = i0, prev[i2] = i1, prev[i0] = i2;

@@ -83,6 +83,10 @@ namespace kolsky::scenes
                       "0.01e-3 gives the paper's count more nearly (62,600 of 68,693) at area fraction 0.815.");
           prm.declare("Radius std", "0.02e-3", Double(0), "Standard deviation of the Gaussian before truncation, m.");
           prm.declare("Seed", "1", Integer(0), "Seed of the packing, the grains and the bond strengths.");
+          prm.declare("Front origin", "0, 0", dealii::Patterns::List(Double(), 2, 2),
+                      "x, y where the packing's advancing front starts (specimen centre at 0, 0), m. The discs "
+                      "around the start are more ordered and better coordinated, so that spot is stiffer; on a "
+                      "50 mm disc a start at 0.015, 0.015 keeps it off the loading axis.");
           prm.declare("Bond gap", "1e-7", Double(0),
                       "Pairs whose surfaces are at most this far apart are bonded (and count as contacts in the "
                       "packing statistics), m.");
@@ -167,6 +171,8 @@ namespace kolsky::scenes
           D.std      = prm.get_double("Radius std");
           seed_      = std::uint64_t(prm.get_integer("Seed"));
           pack_.seed = seed_;
+          const auto origin = prm.get_double_list("Front origin");
+          pack_.front_origin = Eigen::Vector2d(origin[0], origin[1]);
           gap_       = prm.get_double("Bond gap");
           ref_modulus_ = prm.get_double("Reference modulus");
           prm.require(thickness_ > 0, "Thickness", "a positive thickness in m");

@@ -77,6 +77,14 @@ namespace kolsky::grains
     /// a straight row every disc of which touches the flat plane. (Not for
     /// rectangles: rows along straight walls would align the fabric with them.)
     bool boundary_layer = true;
+    /// Where the front starts (m, specimen centre at the origin). The discs
+    /// around the start are more ordered and better coordinated than the rest
+    /// (measured on the 50 mm disc: |psi6| 0.64 and 4.88 neighbours in a 4 mm
+    /// box, against 0.51-0.57 and 4.6-4.7 elsewhere), which makes that spot
+    /// stiffer; a start away from the loading axis keeps it out of the
+    /// specimen's most stressed part. The front then grows over the whole
+    /// shape from there.
+    Eigen::Vector2d front_origin = Eigen::Vector2d::Zero();
     /// Overlap-removal sweeps after the constructive stage (upper bound).
     unsigned relaxation_sweeps = 200;
     /// Sweeps stop early once the largest overlap is below this fraction of r_min.
@@ -95,7 +103,7 @@ namespace kolsky::grains
 
   /// A dense packing by a closed-form advancing front (Feng, Han & Owen
   /// 2003): three mutually tangent discs start a front that grows outwards
-  /// from the centre, always at the front disc nearest the centre, paired at
+  /// from the front origin (the centre by default), always at the front disc nearest the centre, paired at
   /// random with its successor or predecessor (no handedness); each new disc
   /// is tangent to the pair, and where it would overlap a front disc the
   /// front is closed over the discs between. A pocket too small for the drawn

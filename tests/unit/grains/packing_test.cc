@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <iostream>
 
 using namespace kolsky::grains;
@@ -193,4 +194,61 @@ TEST(Packing, FlattenedDiscFlatsAreRows)
       // Contiguous: about the flat's width over the mean diameter.
       EXPECT_GT(double(touching_y.size()), 2 * half_width / (2 * P.radii.r_max));
     }
+}
+
+namespace
+{
+  /// Mean |psi6| = |<exp(6 i theta)>| over the contacts of each particle whose
+  /// centre lies within `radius` of `at`: 1 for a hexagonal patch, about 0.4
+  /// for a random one.
+  double bond_order_near(const Packing &p, const std::vector<std::pair<std::uint32_t, std::uint32_t>> &contacts,
+                         const Eigen::Vector2d &at, double radius)
+  {
+    std::vector<std::complex<double>> sum(p.size());
+    std::vector<int> count(p.size(), 0);
+    for (const auto &[i, j] : contacts)
+      {
+        const Eigen::Vector2d d = p.centres[j] - p.centres[i];
+        const std::complex<double> e = std::exp(std::complex<double>(0, 6 * std::atan2(d.y(), d.x())));
+        sum[i] += e, sum[j] += e; // exp(6 i (theta + pi)) = exp(6 i theta)
+        ++count[i], ++count[j];
+      }
+    double total = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if ((p.centres[k] - at).norm() < radius && count[k] > 0)
+        total += std::abs(sum[k]) / count[k], ++n;
+    return total / n;
+  }
+} // namespace
+
+TEST(Packing, FrontOriginMovesTheOrderedStart)
+{
+  // Near-equal discs (the main job's radius law) on a 24 mm disc: around the
+  // front's start the discs are more ordered than elsewhere; moving the start
+  // moves that patch, and leaves the packing as dense and isotropic.
+  PackingParameters P;
+  P.shape.radius = 0.012;
+  P.radii.mean = 0.08e-3;
+  P.radii.std = 0.008e-3;
+  const Eigen::Vector2d off(0.006, 0.006);
+  const Packing centred = build_packing(P);
+  P.front_origin = off;
+  const Packing moved = build_packing(P);
+  check_geometry(moved, P.radii);
+  const double gap = 1e-3 * P.radii.r_min, box = 2e-3;
+  const auto cc = find_contacts(centred, gap), cm = find_contacts(moved, gap);
+  const double centre_of_centred = bond_order_near(centred, cc, {0, 0}, box);
+  const double off_of_centred = bond_order_near(centred, cc, off, box);
+  const double centre_of_moved = bond_order_near(moved, cm, {0, 0}, box);
+  const double off_of_moved = bond_order_near(moved, cm, off, box);
+  std::cout << "psi6 near (0,0) / (6,6) mm: front from the centre " << centre_of_centred << " / " << off_of_centred
+            << ", front from (6,6) mm " << centre_of_moved << " / " << off_of_moved << "\n";
+  // The ordered patch is where the front started (the noise of a mean over
+  // ~400 discs is about 0.01).
+  EXPECT_GT(centre_of_centred, off_of_centred + 0.04);
+  EXPECT_GT(off_of_moved, centre_of_moved + 0.04);
+  const auto s = packing_statistics(moved, gap, 95e9, 0.025), s0 = packing_statistics(centred, gap, 95e9, 0.025);
+  EXPECT_NEAR(s.area_fraction, s0.area_fraction, 0.005);
+  EXPECT_LT(s.fabric_anisotropy, 0.05);
 }
