@@ -154,14 +154,7 @@ namespace kolsky::scenes
       double dt = stable;
       if (dt_requested_ > 0)
         {
-          try
-            {
-              model.check_time_step(dt_requested_);
-            }
-          catch (const core::InputError &e)
-            {
-              throw core::InputError(std::string("Integration/Time step: ") + e.what());
-            }
+          model.check_time_step(dt_requested_, "time step (Integration/Time step)");
           dt = dt_requested_;
         }
       model.compute_forces();

@@ -382,7 +382,7 @@ namespace kolsky::scenes
                 }
             }
           for (const double x : gauges_.specimen_positions)
-            specimen_gauges.emplace_back(*model, dem::Vec2{x, 0.0}, gauges_.specimen_radius);
+            specimen_gauges.emplace_back(*model, dem::Vec2{disc_centre.x + x, disc_centre.y}, gauges_.specimen_radius);
           model->compute_forces();
           model->reset_energy_account();
         }
@@ -684,9 +684,8 @@ namespace kolsky::scenes
 
           // Specimen gauges: rupture times, as the lab reads them off the
           // gauges' own signals, and the crack velocity SG1 -> SG2.
-          std::vector<double> gauge_x, disc_stress;
-          for (const double x : gauges_.specimen_positions)
-            gauge_x.push_back(x - disc_centre.x);
+          const std::vector<double> &gauge_x = gauges_.specimen_positions; // from the disc centre
+          std::vector<double> disc_stress;
           for (std::size_t i = 0; i < direct_time.size(); ++i)
             disc_stress.push_back((direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness));
           const auto rupture = analysis::write_specimen_gauge_ruptures(S, gauge_x, sg_time, sg_strain, disc_stress,
