@@ -23,13 +23,14 @@ namespace kolsky::scenes
                 "parameters still come from Minerals and Intergranular)" +
                   (none_meaning.empty() ? std::string(".") : "; none: " + none_meaning));
     prm.declare("File", "", Anything(), "The specimen file for Source = file, relative to this file.");
-    prm.declare("Flattening angle", "0", Double(0, 30),
+    prm.declare("Flattening angle", "0", Double(0, 60),
                 "Loading angle 2 alpha of a flattened Brazilian disc (Wang et al.): two flats normal to the "
                 "loading axis, each subtending 2 alpha, so the faces load the disc over a flat 2 R sin(alpha) "
                 "wide instead of a line; degrees, 0 keeps the full disc. Source = build packs the flattened "
                 "outline, with its rim row of particles along each flat; Source = file cuts the loaded disc "
                 "at the flats, which leaves them rough at the particle scale. The reported stress stays "
-                "2 P / (pi D t).");
+                "2 P / (pi D t); Hondros' solution puts the centre's stress at (sin 2 alpha - alpha) / alpha "
+                "times that: 0.96 at 20 deg, 0.84 at 40 deg.");
   }
 
   void SpecimenSource::parse(const core::ParameterSet &prm, SpecimenRecipe &recipe)

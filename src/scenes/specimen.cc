@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 
 namespace kolsky::scenes
 {
@@ -84,9 +86,12 @@ namespace kolsky::scenes
           prm.declare("Radius std", "0.02e-3", Double(0), "Standard deviation of the Gaussian before truncation, m.");
           prm.declare("Seed", "1", Integer(0), "Seed of the packing, the grains and the bond strengths.");
           prm.declare("Front origin", "0, 0", dealii::Patterns::List(Double(), 2, 2),
-                      "x, y where the packing's advancing front starts (specimen centre at 0, 0), m. The discs "
-                      "around the start are more ordered and better coordinated, so that spot is stiffer; on a "
-                      "50 mm disc a start at 0.015, 0.015 keeps it off the loading axis.");
+                      "x, y where the packing's advancing front starts (specimen centre at 0, 0), m, at least "
+                      "four maximum radii inside the edge. The discs around the start are more ordered and "
+                      "better coordinated, so that spot is stiffer (a centre gauge of the 50 mm disc reads E "
+                      "= 65 GPa there, against 37 GPa elsewhere) and breaks by stretch last. A disc loaded "
+                      "across its centre should start the front near the rim, off the loading axis, as the "
+                      "main job does (0, 0.023 on its 50 mm disc).");
           prm.declare("Bond gap", "1e-7", Double(0),
                       "Pairs whose surfaces are at most this far apart are bonded (and count as contacts in the "
                       "packing statistics), m.");
@@ -153,6 +158,15 @@ namespace kolsky::scenes
         }
       }
 
+      // The front's first discs must clear the rim row the front grows out to meet.
+      std::string front_origin_expectation() const
+      {
+        std::ostringstream text;
+        text << "expected a start at least four maximum radii (" << std::setprecision(3) << 4e3 * pack_.radii.r_max
+             << " mm) inside the specimen's edge";
+        return text.str();
+      }
+
       void parse(const core::ParameterSet &prm_in)
       {
         auto &prm = const_cast<core::ParameterSet &>(prm_in);
@@ -185,6 +199,7 @@ namespace kolsky::scenes
           const double z_lo = (D.r_min - D.mean) / D.std, z_hi = (D.r_max - D.mean) / D.std;
           prm.require(std::erf(z_hi / std::sqrt(2.0)) - std::erf(z_lo / std::sqrt(2.0)) > 1e-3, "Radius mean",
                       "a Gaussian with at least 0.1 % of its mass inside [R_min, R_max]");
+          prm.require(S.holds(pack_.front_origin, 4 * D.r_max), "Front origin", front_origin_expectation());
           const double n = S.area() * 0.85 / (M_PI * D.truncated_mean_square());
           prm.require(n < 2e7, "Minimum radius", "at most 20 million particles in the specimen (about " +
                                                    std::to_string(std::llround(n)) + " now)");
@@ -463,6 +478,9 @@ namespace kolsky::scenes
       throw InputError("Specimen source/Flattening angle: a flattened Brazilian disc is cut from a disc; set "
                        "Specimen/Shape = disc or Flattening angle = 0");
     shape = grains::SpecimenShape::flattened(shape.radius, loading_angle_deg);
+    if (!shape.holds(impl_->pack_.front_origin, 4 * impl_->pack_.radii.r_max))
+      throw InputError("Specimen/Front origin: " + impl_->front_origin_expectation() +
+                       ", here of the flattened disc (Specimen source/Flattening angle)");
   }
   grains::SpecimenData SpecimenRecipe::build(RunContext &ctx) const { return impl_->build(ctx); }
   const dem::ContactParameters &SpecimenRecipe::contact_parameters() const { return impl_->params_; }

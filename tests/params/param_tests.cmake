@@ -25,3 +25,5 @@ kolsky_scene_test(PREFIX params NAME fractions_not_one SCENE specimen PRM ${good
 set(good_brazilian ${CMAKE_SOURCE_DIR}/tests/scenes/brazilian_static.prm)
 kolsky_scene_test(PREFIX params NAME brazilian_without_specimen SCENE brazilian PRM ${good_brazilian})
 kolsky_scene_test(PREFIX params NAME brazilian_still_platens SCENE brazilian PRM ${good_brazilian})
+kolsky_scene_test(PREFIX params NAME front_origin_at_the_rim SCENE specimen PRM ${good_specimen})
+kolsky_scene_test(PREFIX params NAME front_origin_beyond_the_flat SCENE shpb PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_splitting.prm)

@@ -59,9 +59,12 @@ def main():
     specimen_file = os.path.join(workdir, 'made', 'specimen.h5')
     check('specimen file written', os.path.isfile(specimen_file), specimen_file)
 
-    built, _ = run(kolsky, splitting_prm, os.path.join(workdir, 'built'))
+    # Both round: the specimen scene saves the round disc the recipe packs,
+    # whatever flattening the splitting test itself asks for.
+    round_disc = ['Specimen source/Flattening angle=0']
+    built, _ = run(kolsky, splitting_prm, os.path.join(workdir, 'built'), round_disc)
     loaded, _ = run(kolsky, splitting_prm, os.path.join(workdir, 'loaded'),
-                    ['Specimen source/Source=file', 'Specimen source/File=' + specimen_file])
+                    round_disc + ['Specimen source/Source=file', 'Specimen source/File=' + specimen_file])
     for key in ('particles', 'bonds', 'grains'):
         check('specimen.' + key, built['specimen'][key] == loaded['specimen'][key],
               'built %s, loaded %s' % (built['specimen'][key], loaded['specimen'][key]))
