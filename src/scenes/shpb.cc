@@ -641,16 +641,16 @@ namespace kolsky::scenes
       analysis::write_three_wave(waves, ctx.results, S);
 
       // The faces' own forces: the same stress formula on the directly measured P.
+      std::vector<double> disc_stress;
+      for (std::size_t i = 0; i < direct_time.size(); ++i)
+        disc_stress.push_back((direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness));
       double interface_peak = std::nan(""), interface_peak_time = std::nan("");
       if (!direct_time.empty())
         {
           double peak = 0, at = 0;
           for (std::size_t i = 0; i < direct_time.size(); ++i)
-            {
-              const double sigma = (direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness);
-              if (sigma > peak)
-                peak = sigma, at = direct_time[i];
-            }
+            if (disc_stress[i] > peak)
+              peak = disc_stress[i], at = direct_time[i];
           S.set("interface.peak_tensile_stress_Pa", peak);
           interface_peak = peak, interface_peak_time = at;
           S.set("interface.time_of_peak_s", at);
@@ -685,9 +685,6 @@ namespace kolsky::scenes
           // Specimen gauges: rupture times, as the lab reads them off the
           // gauges' own signals, and the crack velocity SG1 -> SG2.
           const std::vector<double> &gauge_x = gauges_.specimen_positions; // from the disc centre
-          std::vector<double> disc_stress;
-          for (std::size_t i = 0; i < direct_time.size(); ++i)
-            disc_stress.push_back((direct_force_in[i] + direct_force_out[i]) / (M_PI * diameter * thickness));
           const auto rupture = analysis::write_specimen_gauge_ruptures(S, gauge_x, sg_time, sg_strain, disc_stress,
                                                                        gauges_.rupture);
           // What the lab gauge cannot see: the first tensile crack inside

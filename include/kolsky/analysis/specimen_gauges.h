@@ -10,9 +10,9 @@ namespace kolsky::analysis
   /// ruptures. A crack that runs under the gauge opens inside its length, so
   /// the gauge reads a sudden rise on top of the elastic strain (and drops
   /// once its foil tears): the paper reads the rupture times off that rise.
-  /// A fixed strain level cannot tell that rise from a stiff disc's elastic
-  /// strain, which differs by a factor of three between the centre and a
-  /// gauge 12.5 mm out. So each gauge is measured against itself: its
+  /// A fixed strain level cannot tell that rise from elastic strain, which
+  /// differs from gauge to gauge with the stress state and the grains under
+  /// it. So each gauge is measured against itself: its
   /// compliance C is fitted (least squares through the origin, eps = C sigma)
   /// while the disc is loaded elastically, and it has ruptured when its strain
   /// first exceeds (1 + departure) C sigma(t).

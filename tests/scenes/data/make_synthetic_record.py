@@ -12,8 +12,8 @@ D 50 mm, t 15 mm. The front passes gauge A at 20 us. Signals are written as
 quarter-bridge voltages (GF 2.1, 5 V excitation, gain 100), time in us.
 
 Three specimen gauges across the loading axis read C sigma(t) elastically,
-with compliances that differ threefold as a real disc's do between its centre
-and 12.5 mm out (C1 = 1.6 / 42.3 GPa at the centre, C2 = C3 = 3.3 / 42.3 GPa),
+with compliances that differ twofold, so that no one strain level could time
+them all (C1 = 1.6 / 42.3 GPa at the centre, C2 = C3 = 3.3 / 42.3 GPa),
 until a crack opens under them: SG1 at 60 us, SG2 and SG3 at 71 us after the
 front reaches the face (a crack running 12.5 mm at 1136 m/s, the paper's
 simulated speed), each adding an opening strain growing at 5e3 /s (a 4 mm
