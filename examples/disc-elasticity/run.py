@@ -38,17 +38,20 @@ UNBREAKABLE = ['Minerals/Tensile strengths=1e12, 1e12, 1e12, 1e12', 'Minerals/Co
 
 def loading(modulus):
     """A soft disc needs a slower ramp to reach equilibrium: a load crosses the
-    0.2 GPa disc in about 60 us, so its ramp is 500 us long."""
+    0.2 GPa disc in about 60 us, so its ramp is 500 us long. The stiffer discs
+    take 200 us: over a 100 us ramp the plain disc's two faces carried forces
+    within 5 % of each other at only 4 samples, too few for a fit; over 200 us
+    at 25 (IG moduli of 10 GPa)."""
     if modulus < 1e9:
         return ['Pulse/Rise=500e-6', 'Integration/Specimen time=450e-6']
-    return ['Pulse/Rise=100e-6', 'Integration/Specimen time=150e-6']
+    return ['Pulse/Rise=200e-6', 'Integration/Specimen time=260e-6']
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--kolsky')
     ap.add_argument('--out', default=os.path.join(HERE, 'output'))
-    ap.add_argument('--moduli', default='0.2e9,8e9,10e9,12e9,15e9,20e9,30e9')
+    ap.add_argument('--moduli', default='0.2e9,10e9,16e9,20e9')
     ap.add_argument('--report-only', action='store_true')
     args = ap.parse_args()
     try:

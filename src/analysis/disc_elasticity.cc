@@ -5,22 +5,48 @@
 
 namespace kolsky::analysis
 {
-  std::array<double, 3> disc_stress(double x, double y, double diameter)
+  namespace
   {
-    // Load along x at (+-R, 0): the textbook field with the axes swapped.
-    // In units of P / (pi t) first.
-    const double R = 0.5 * diameter;
-    const double u1 = R - x, u2 = R + x; // distances to the loads along the load line
-    const double d1_sq = u1 * u1 + y * y, d2_sq = u2 * u2 + y * y; // squared distances to the loads
-    const double d1_4 = d1_sq * d1_sq, d2_4 = d2_sq * d2_sq;
-    const double sxx = -2 * (u1 * u1 * u1 / d1_4 + u2 * u2 * u2 / d2_4 - 1 / (2 * R));
-    const double syy = -2 * (u1 * y * y / d1_4 + u2 * y * y / d2_4 - 1 / (2 * R));
-    const double sxy = 2 * (u1 * u1 * y / d1_4 - u2 * u2 * y / d2_4);
-    // sigma_t = 2 P / (pi D t) = P / (pi R t): divide the P / (pi t) units by 1 / R.
-    return {{sxx * R, syy * R, sxy * R}};
+    std::array<double, 3> point_loaded_disc_stress(double x, double y, double diameter)
+    {
+      // Load along x at (+-R, 0): the textbook field with the axes swapped.
+      // In units of P / (pi t) first.
+      const double R = 0.5 * diameter;
+      const double u1 = R - x, u2 = R + x; // distances to the loads along the load line
+      const double d1_sq = u1 * u1 + y * y, d2_sq = u2 * u2 + y * y; // squared distances to the loads
+      const double d1_4 = d1_sq * d1_sq, d2_4 = d2_sq * d2_sq;
+      const double sxx = -2 * (u1 * u1 * u1 / d1_4 + u2 * u2 * u2 / d2_4 - 1 / (2 * R));
+      const double syy = -2 * (u1 * y * y / d1_4 + u2 * y * y / d2_4 - 1 / (2 * R));
+      const double sxy = 2 * (u1 * u1 * y / d1_4 - u2 * u2 * y / d2_4);
+      // sigma_t = 2 P / (pi D t) = P / (pi R t): divide the P / (pi t) units by 1 / R.
+      return {{sxx * R, syy * R, sxy * R}};
+    }
+  } // namespace
+
+  std::array<double, 3> disc_stress(double x, double y, double diameter, double half_angle)
+  {
+    if (!(half_angle >= 0) || !(half_angle < 0.5 * M_PI))
+      throw std::invalid_argument("disc_stress: the loaded half-angle must lie in [0, pi/2)");
+    if (half_angle == 0)
+      return point_loaded_disc_stress(x, y, diameter);
+    // The pressure p on the arcs is P / (2 R t sin alpha); the diametral pair
+    // at angle phi carries p R t dphi = P dphi / (2 sin alpha). Midpoint rule
+    // over phi: the integrand is smooth away from the arcs themselves.
+    const int n = 96;
+    const double dphi = 2 * half_angle / n, weight = dphi / (2 * std::sin(half_angle));
+    std::array<double, 3> total{{0, 0, 0}};
+    for (int k = 0; k < n; ++k)
+      {
+        const double phi = -half_angle + (k + 0.5) * dphi, c = std::cos(phi), s = std::sin(phi);
+        const auto l = point_loaded_disc_stress(c * x + s * y, -s * x + c * y, diameter);
+        total[0] += weight * (c * c * l[0] - 2 * c * s * l[2] + s * s * l[1]);
+        total[1] += weight * (s * s * l[0] + 2 * c * s * l[2] + c * c * l[1]);
+        total[2] += weight * (c * s * (l[0] - l[1]) + (c * c - s * s) * l[2]);
+      }
+    return total;
   }
 
-  std::array<double, 2> gauge_stress_ratios(double x, double y, double radius, double diameter)
+  std::array<double, 2> gauge_stress_ratios(double x, double y, double radius, double diameter, double half_angle)
   {
     if (!(diameter > 0) || !(radius > 0) || std::hypot(x, y) + radius >= 0.5 * diameter)
       throw std::invalid_argument("gauge_stress_ratios: the gauge circle must lie inside the disc");
@@ -34,7 +60,7 @@ namespace kolsky::analysis
         for (int j = 0; j < nt; ++j)
           {
             const double phi = (j + 0.5) * 2 * M_PI / nt;
-            const auto s = disc_stress(x + rho * std::cos(phi), y + rho * std::sin(phi), diameter);
+            const auto s = disc_stress(x + rho * std::cos(phi), y + rho * std::sin(phi), diameter, half_angle);
             mean_xx += s[0] * rho, mean_yy += s[1] * rho, area += rho;
           }
       }

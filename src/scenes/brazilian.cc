@@ -1,5 +1,7 @@
-// The static Brazilian test of the grain-based disc: the calibration
-// counterpart of the SHPB scene (the paper's 13.3 MPa), with no bars.
+// The static platen tests of the grain-based rock, with no bars: the
+// Brazilian test of the disc (the paper's 13.3 MPa) and the uniaxial
+// compression of a block (its E = 42.3 GPa, nu = 0.21 and 129.6 MPa), the
+// calibration counterparts of the SHPB scene.
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/measurement.h>
 #include <kolsky/scenes/brazilian.h>
@@ -19,9 +21,61 @@ namespace kolsky::scenes
     using dealii::Patterns::List;
     using clock_type = std::chrono::steady_clock;
 
-    class BrazilianScene : public Scene
+    /// A block's gauges under the uniform uniaxial stress P / (H t): {p, q} =
+    /// {0, 1} where Saint-Venant lets the stress be uniform, at least H/2 from
+    /// each platen (their friction holds the ends).
+    GaugeStressState block_gauge_stress(const std::vector<double> &gauge_x, double gauge_radius, double length,
+                                        double breadth, double thickness)
+    {
+      GaugeStressState state;
+      state.solution = "uniform uniaxial stress P / (H t), at least H/2 from the platens";
+      state.stress_per_force_sum = 1 / (2 * breadth * thickness);
+      for (const double x : gauge_x)
+        if (std::abs(x) + gauge_radius <= 0.5 * (length - breadth) && gauge_radius < 0.5 * breadth)
+          state.ratios.push_back(std::array<double, 2>{{0.0, 1.0}});
+        else
+          state.ratios.push_back(std::nullopt);
+      return state;
+    }
+
+    /// The block's modulus from the platens' closure, a second measure beside
+    /// the gauges': the slope of the stress against closure / length over the
+    /// window (with an intercept for the seating of the rough ends). The
+    /// closure includes the compliance of the particle-platen contacts and of
+    /// the end zones, so this reads below the gauge's E.
+    void report_platen_modulus(io::Summary &S, const std::vector<std::size_t> &window,
+                               const std::vector<double> &time, const std::vector<double> &force_a,
+                               const std::vector<double> &force_b, double closing_speed, double length,
+                               double stress_per_force_sum)
+    {
+      if (window.size() < 5)
+        {
+          S.set("specimen.platen_modulus", "not measured: fewer than five samples in the fitting window");
+          return;
+        }
+      double n = 0, se = 0, ss = 0, see = 0, ses = 0;
+      for (const std::size_t i : window)
+        {
+          const double strain = closing_speed * time[i] / length;
+          const double stress = (force_a[i] + force_b[i]) * stress_per_force_sum;
+          n += 1, se += strain, ss += stress, see += strain * strain, ses += strain * stress;
+        }
+      S.set("specimen.platen_modulus_Pa", (n * ses - se * ss) / (n * see - se * se));
+    }
+
+    enum class PlatenTest
+    {
+      brazilian, ///< a disc loaded across its diameter
+      uniaxial   ///< a rectangular block loaded along x
+    };
+
+    class PlatenTestScene : public Scene
     {
     public:
+      explicit PlatenTestScene(PlatenTest test)
+        : test_(test)
+      {}
+
       void declare_parameters(core::ParameterSet &prm) const override
       {
         SpecimenSource::declare(prm, "build|file", "");
@@ -29,9 +83,9 @@ namespace kolsky::scenes
         {
           auto s = prm.subsection("Platens");
           prm.declare("Velocity", "0.05", Double(0),
-                      "Speed of each platen towards the disc centre, m/s (the disc closes at twice this). Quasi-"
-                      "static when the time to the peak is many P-wave transits of the disc (D / c, about 9 us for "
-                      "50 mm of granite): the summary's equilibrium factor and kinetic share at the peak say "
+                      "Speed of each platen towards the specimen's centre, m/s (the specimen closes at twice this). "
+                      "Quasi-static when the time to the peak is many P-wave transits of the specimen (about 9 us "
+                      "across 50 mm of granite): the summary's equilibrium factor and kinetic share at the peak say "
                       "whether it was.");
           prm.declare("Modulus", "210e9", Double(0), "E of the particle-platen contacts: k_n = 2 t E (PFC rule with L = R), Pa.");
           prm.declare("Stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-platen contacts.");
@@ -48,13 +102,14 @@ namespace kolsky::scenes
                       "PFC local damping alpha: quasi-static loading (PFC's customary 0.7); its work is accounted "
                       "in the energy balance.");
           prm.declare("Maximum time", "5e-3", Double(0),
-                      "The run stops here if the disc has not failed, s (the summary says so: disc_failed = false).");
+                      "The run stops here if the specimen has not failed, s (the summary says so: disc_failed, or "
+                      "specimen_failed for a block, = false).");
           prm.declare("Post-peak fraction", "0.8", Double(0, 1),
-                      "The disc has failed, and the run ends, when bonds have broken, the platens have closed by "
+                      "The specimen has failed, and the run ends, when bonds have broken, the platens have closed by "
                       "'Post-peak travel' since the peak force without passing it, and the force is below this "
                       "fraction of the peak. A split plain disc keeps some load on its wedged halves.");
           prm.declare("Post-peak travel", "2e-3", Double(0),
-                      "That closing beyond the peak, as a fraction of D. A rim particle crushed out from under a "
+                      "That closing beyond the peak, as a fraction of D (of the block's length along x). A rim particle crushed out from under a "
                       "platen drops the force until the platen, closing at its speed, meets the rim beside it, up "
                       "to (d/2)^2 / D further for particles of diameter d, and the force then climbs past its "
                       "earlier peak: that was not the disc's failure.");
@@ -65,8 +120,8 @@ namespace kolsky::scenes
         {
           auto s = prm.subsection("Gauges");
           prm.declare("Specimen gauge positions", "0, 0.0125, -0.0125", List(Double()),
-                      "x of the specimen gauges SG1, SG2, ... on the loading axis (disc centre at 0), m; SG1 gives "
-                      "the disc's E and nu.");
+                      "x of the specimen gauges SG1, SG2, ... on the loading axis (specimen centre at 0), m; SG1 "
+                      "gives the specimen's E and nu.");
           prm.declare("Specimen gauge radius", "2e-3", Double(0), "Radius of each gauge's measurement circle, m.");
           prm.declare("Sample interval", "2e-6", Double(0),
                       "Interval of the time series (platen forces, energies, cracks, gauges), s.");
@@ -80,6 +135,18 @@ namespace kolsky::scenes
       void parse_parameters(const core::ParameterSet &prm) override
       {
         source_.parse(prm, recipe_);
+        if (source_.source == "build")
+          {
+            auto s = prm.subsection("Specimen");
+            if (test_ == PlatenTest::uniaxial)
+              prm.require(prm.get("Shape") == "rectangle", "Shape",
+                          "rectangle: the uniaxial_compression scene loads a block along x (Width its length, "
+                          "Height its breadth); a disc's test is Scene = brazilian");
+            else
+              prm.require(prm.get("Shape") == "disc", "Shape",
+                          "disc: the brazilian scene loads a disc across its diameter; a block's test is Scene = "
+                          "uniaxial_compression");
+          }
         {
           auto s = prm.subsection("Platens");
           velocity_ = prm.get_positive("Velocity");
@@ -109,6 +176,7 @@ namespace kolsky::scenes
       void run(RunContext &ctx) override;
 
     private:
+      PlatenTest test_;
       SpecimenSource source_;
       SpecimenRecipe recipe_;
       double velocity_ = 0.05, modulus_ = 210e9, ratio_ = 2.5, friction_ = 0.3;
@@ -118,17 +186,27 @@ namespace kolsky::scenes
       CrackPatternSettings crack_pattern_;
     };
 
-    void BrazilianScene::run(RunContext &ctx)
+    void PlatenTestScene::run(RunContext &ctx)
     {
       io::Summary &S = ctx.summary;
+      const bool uniaxial = test_ == PlatenTest::uniaxial;
+      const std::string scene = uniaxial ? "uniaxial_compression" : "brazilian";
       const auto build_start = clock_type::now();
       dem::ModelOptions options;
       options.threads = ctx.threads;
       options.local_damping = damping_;
       options.loading_axis = 0.0; // platens load along x, as the SHPB's bars do
       DiscSpecimen disc = make_disc_specimen(ctx, source_, recipe_, options);
+      if (disc.rectangle != uniaxial)
+        throw core::InputError(source_.file + ": the specimen file holds a " +
+                               (disc.rectangle ? "rectangular block" : "disc") + "; the " + scene +
+                               " scene loads a " + (uniaxial ? "block" : "disc"));
       dem::Model &model = *disc.model;
+      // The reported stress: 2 P / (pi D t) across the disc, P / (H t) along the block.
       const double thickness = model.thickness(), diameter = disc.diameter;
+      const double length = disc.x_max - disc.x_min, breadth = disc.y_max - disc.y_min;
+      const double stress_per_force_sum =
+        uniaxial ? 1 / (2 * breadth * thickness) : 1 / (M_PI * diameter * thickness);
 
       auto platen = [&](double x, double direction, const std::string &name) {
         dem::WallSpec w;
@@ -166,7 +244,7 @@ namespace kolsky::scenes
       S.set("time_step.s", dt);
       S.set("time_step.stable_s", stable);
       S.set("time_step.limited_by", model.stable_time_step_limiter());
-      std::cout << "brazilian: " << model.particles().size() << " particles in " << disc.grains
+      std::cout << scene << ": " << model.particles().size() << " particles in " << disc.grains
                 << " grains; step " << dt << " s; platens at " << velocity_ << " m/s each, local damping "
                 << damping_ << std::endl;
 
@@ -174,7 +252,7 @@ namespace kolsky::scenes
                                                   {"platen_displacement", "m"},
                                                   {"force_left", "N"},
                                                   {"force_right", "N"},
-                                                  {"tensile_stress", "Pa"},
+                                                  {uniaxial ? "compressive_stress" : "tensile_stress", "Pa"},
                                                   {"kinetic", "J"},
                                                   {"strain", "J"},
                                                   {"slip_work", "J"},
@@ -206,11 +284,11 @@ namespace kolsky::scenes
               RunContext::throw_if_stop_requested();
               model.step(dt);
               const double f_left = -model.wall_force(left).x, f_right = model.wall_force(right).x;
-              const double sigma = (f_left + f_right) / (M_PI * diameter * thickness);
+              const double sigma = (f_left + f_right) * stress_per_force_sum;
               if (sigma > peak)
                 peak = sigma, peak_time = model.time(), peak_left = f_left, peak_right = f_right;
               const bool failed = !model.cracks().empty() && sigma < post_peak_ * peak &&
-                                  2 * velocity_ * (model.time() - peak_time) >= post_peak_travel_ * diameter;
+                                  2 * velocity_ * (model.time() - peak_time) >= post_peak_travel_ * (uniaxial ? length : diameter);
               if (model.time() >= next_sample || failed)
                 {
                   next_sample += sample_interval_;
@@ -264,11 +342,11 @@ namespace kolsky::scenes
         }
       const double loop_seconds = std::chrono::duration<double>(clock_type::now() - loop_start).count();
       const auto analysis_start = clock_type::now();
-      S.set("disc_failed", disc_failed);
+      S.set(uniaxial ? "specimen_failed" : "disc_failed", disc_failed);
       S.set("time.end_s", model.time());
 
       // ---- the strength and how static the loading was ------------------
-      S.set("static_tensile_strength_Pa", peak);
+      S.set(uniaxial ? "uniaxial_compressive_strength_Pa" : "static_tensile_strength_Pa", peak);
       S.set("time_of_peak_s", peak_time);
       S.set("peak_force_N", 0.5 * (peak_left + peak_right));
       S.set("platen_displacement_at_peak_m", 2 * velocity_ * peak_time);
@@ -293,25 +371,36 @@ namespace kolsky::scenes
         S.set("cracks.tension_within_30deg_of_axis_share", tension > 0 ? near_axis / tension : std::nan(""));
       }
 
-      // ---- E and nu of the disc from each gauge --------------------------
-      // The loading before the splitting crack starts and before the peak,
-      // above 10 % of the peak, where the platen forces agree.
+      // ---- E and nu from each gauge --------------------------------------
+      // The disc: the loading before the splitting crack starts and before
+      // the peak, above 10 % of the peak. The block: from 10 % to 50 % of the
+      // peak, where rock's E is customarily taken (its cracks start earlier
+      // than a disc's split). Both where the platen forces agree.
       std::vector<std::size_t> window;
+      const double top = uniaxial ? 0.5 * peak : peak;
+      const double until = uniaxial ? peak_time : std::min(peak_time, cracks.splitting_initiation_time);
       for (std::size_t i = 0; i < time.size(); ++i)
         {
           const double sum = force_left[i] + force_right[i];
-          const double sigma = sum / (M_PI * diameter * thickness);
-          if (time[i] <= std::min(peak_time, cracks.splitting_initiation_time) && sigma >= 0.1 * peak &&
+          const double sigma = sum * stress_per_force_sum;
+          if (time[i] <= until && sigma >= 0.1 * peak && sigma <= top &&
               std::abs(2 * (force_left[i] - force_right[i]) / sum) <= equilibrium_tolerance_)
             window.push_back(i);
         }
-      report_gauge_elasticity(S, gauge_positions_, gauge_radius_, diameter, thickness, window, force_left,
-                              force_right, eps_xx, eps_yy);
+      const GaugeStressState state =
+        uniaxial ? block_gauge_stress(gauge_positions_, gauge_radius_, length, breadth, thickness)
+                 : disc_gauge_stress(gauge_positions_, gauge_radius_, diameter, thickness, source_.flattening_deg);
+      const auto fit = report_gauge_elasticity(S, state, window, force_left, force_right, eps_xx, eps_yy);
+      if (uniaxial)
+        report_platen_modulus(S, window, time, force_left, force_right, 2 * velocity_, length, stress_per_force_sum);
 
       report_energies(S, model.energies());
 
       // ---- beside the paper (SPEC 5) --------------------------------------
-      S.set("paper_static.tensile_strength_Pa", 13.3e6);
+      if (uniaxial)
+        S.set("paper_static.uniaxial_compressive_strength_Pa", 129.6e6);
+      else
+        S.set("paper_static.tensile_strength_Pa", 13.3e6);
       S.set("paper_static.elastic_modulus_Pa", 42.3e9);
       S.set("paper_static.poisson_ratio", 0.21);
       S.set("paper_static.ig_tension_share", 0.72);
@@ -321,18 +410,28 @@ namespace kolsky::scenes
       S.set("wall_time_s.dem", loop_seconds);
       S.set("wall_time_s.analysis", std::chrono::duration<double>(clock_type::now() - analysis_start).count());
       if (!disc_failed)
-        std::cout << "brazilian: warning: the disc had not failed by Integration/Maximum time ("
+        std::cout << scene << ": warning: the specimen had not failed by Integration/Maximum time ("
                   << max_time_ * 1e6 << " us): the strength below is the largest stress so far; raise the "
                   << "maximum time or the platen velocity" << std::endl;
-      std::cout << "brazilian: " << (disc_failed ? "failed" : "stopped") << " at " << model.time() * 1e6
-                << " us; static tensile strength "
-                << peak / 1e6 << " MPa at a platen displacement of " << 2e3 * velocity_ * peak_time
-                << " mm (paper 13.3 MPa)" << std::endl;
+      std::cout << scene << ": " << (disc_failed ? "failed" : "stopped") << " at " << model.time() * 1e6 << " us; "
+                << (uniaxial ? "uniaxial compressive strength " : "static tensile strength ") << peak / 1e6
+                << " MPa at a platen displacement of " << 2e3 * velocity_ * peak_time << " mm (paper "
+                << (uniaxial ? "129.6" : "13.3") << " MPa)" << std::endl;
+      if (fit.measured)
+        std::cout << scene << ": E " << fit.modulus / 1e9 << " GPa, Poisson's ratio " << fit.poisson << " (SG1, "
+                  << fit.samples << " samples; paper 42.3 GPa, 0.21)" << std::endl;
+      else
+        std::cout << scene << ": E and nu not measured at SG1: " << fit.why_not << std::endl;
     }
   } // namespace
 
   std::unique_ptr<Scene> make_brazilian_scene()
   {
-    return std::make_unique<BrazilianScene>();
+    return std::make_unique<PlatenTestScene>(PlatenTest::brazilian);
+  }
+
+  std::unique_ptr<Scene> make_uniaxial_compression_scene()
+  {
+    return std::make_unique<PlatenTestScene>(PlatenTest::uniaxial);
   }
 } // namespace kolsky::scenes

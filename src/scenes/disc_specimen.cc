@@ -88,6 +88,7 @@ namespace kolsky::scenes
     disc.model = std::make_unique<dem::Model>(options, recipe.contact_parameters());
     build_specimen_model(data, recipe.contact_parameters(), *disc.model);
     disc.grains = data.grains.grains();
+    disc.rectangle = data.packing.shape.kind == grains::SpecimenShape::Kind::rectangle;
     ctx.summary.set("specimen.particles", disc.model->particles().size());
     ctx.summary.set("specimen.bonds", disc.model->bond_count());
     ctx.summary.set("specimen.grains", disc.grains);
@@ -105,7 +106,8 @@ namespace kolsky::scenes
       }
     // A flattened disc is D across its flats' normal, less between them.
     disc.diameter = source.flattening_deg > 0 ? disc.y_max - disc.y_min : disc.x_max - disc.x_min;
-    ctx.summary.set("specimen.diameter_m", disc.diameter);
+    if (!disc.rectangle)
+      ctx.summary.set("specimen.diameter_m", disc.diameter);
     ctx.summary.set("specimen.height_m", disc.y_max - disc.y_min);
     ctx.summary.set("specimen.distance_between_faces_m", disc.x_max - disc.x_min);
     return disc;
@@ -293,8 +295,23 @@ namespace kolsky::scenes
     S.set("energy.per_unit_thickness_note", "energies are of the 2D model of thickness t; divide by t for J/m");
   }
 
-  analysis::DiscElasticity report_gauge_elasticity(io::Summary &S, const std::vector<double> &gauge_x,
-                                                   double gauge_radius, double diameter, double thickness,
+  GaugeStressState disc_gauge_stress(const std::vector<double> &gauge_x, double gauge_radius, double diameter,
+                                     double thickness, double flattening_deg)
+  {
+    GaugeStressState state;
+    state.solution = flattening_deg > 0 ? "Hondros: uniform radial pressure over the loading angle of the flats"
+                                        : "two opposite point loads";
+    state.stress_per_force_sum = 1 / (M_PI * diameter * thickness);
+    const double half_angle = 0.5 * flattening_deg * M_PI / 180;
+    for (const double x : gauge_x)
+      if (std::abs(x) + gauge_radius < 0.45 * diameter) // nearer a face the contact's crushing rules
+        state.ratios.push_back(analysis::gauge_stress_ratios(x, 0, gauge_radius, diameter, half_angle));
+      else
+        state.ratios.push_back(std::nullopt);
+    return state;
+  }
+
+  analysis::DiscElasticity report_gauge_elasticity(io::Summary &S, const GaugeStressState &state,
                                                    const std::vector<std::size_t> &window,
                                                    const std::vector<double> &force_a,
                                                    const std::vector<double> &force_b,
@@ -302,21 +319,20 @@ namespace kolsky::scenes
                                                    const std::vector<std::vector<double>> &eps_yy)
   {
     analysis::DiscElasticity first;
-    first.why_not = "SG1 is too near a face for the point-load solution";
-    for (std::size_t g = 0; g < gauge_x.size(); ++g)
+    first.why_not = "SG1 lies where the static solution (" + state.solution + ") does not hold";
+    for (std::size_t g = 0; g < state.ratios.size(); ++g)
       {
+        if (!state.ratios[g])
+          continue;
         const std::string key = "specimen_gauges.SG" + std::to_string(g + 1) + ".";
-        if (std::abs(gauge_x[g]) + gauge_radius >= 0.45 * diameter)
-          continue; // too near a face for the point-load solution
         std::vector<double> sigma, exx, eyy;
         for (const std::size_t i : window)
           {
-            sigma.push_back((force_a[i] + force_b[i]) / (M_PI * diameter * thickness));
+            sigma.push_back((force_a[i] + force_b[i]) * state.stress_per_force_sum);
             exx.push_back(eps_xx[g][i]);
             eyy.push_back(eps_yy[g][i]);
           }
-        const auto fit = analysis::fit_disc_elasticity(
-          sigma, exx, eyy, analysis::gauge_stress_ratios(gauge_x[g], 0, gauge_radius, diameter));
+        const auto fit = analysis::fit_disc_elasticity(sigma, exx, eyy, *state.ratios[g]);
         if (g == 0)
           first = fit;
         S.set(key + "elastic_fit_samples", fit.samples);
@@ -330,6 +346,7 @@ namespace kolsky::scenes
         S.set(key + "elastic_fit_relative_rms", fit.relative_rms);
         if (g == 0)
           {
+            S.set("specimen.elastic_fit_solution", state.solution);
             S.set("specimen.elastic_modulus_Pa", fit.modulus);
             S.set("specimen.poisson_ratio", fit.poisson);
           }

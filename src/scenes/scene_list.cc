@@ -32,6 +32,9 @@ namespace kolsky::scenes
 #if KOLSKY_HAVE_SCENE_brazilian
       {"brazilian", "static Brazilian test: the grain-based disc between platens, quasi-static (no bars)",
        make_brazilian_scene},
+      {"uniaxial_compression",
+       "static uniaxial compression of a grain-based block between platens: E, nu and UCS (no bars)",
+       make_uniaxial_compression_scene},
 #endif
 #if KOLSKY_HAVE_SCENE_bar_wave
       {"bar_wave", "one FEM bar, a stress pulse and gauges, checked against the theory of its model",

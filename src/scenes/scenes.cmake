@@ -5,3 +5,5 @@ kolsky_scene(NAME dem_lattice SOURCES dem_lattice.cc MODULES dem)
 kolsky_scene(NAME specimen SOURCES specimen.cc MODULES dem grains)
 kolsky_scene(NAME shpb SOURCES shpb.cc disc_specimen.cc MODULES dem fem coupling grains analysis)
 kolsky_scene(NAME brazilian SOURCES brazilian.cc disc_specimen.cc MODULES dem grains analysis)
+# The block's uniaxial compression shares the Brazilian scene's platens.
+kolsky_scene(NAME uniaxial_compression SOURCES brazilian.cc disc_specimen.cc MODULES dem grains analysis)

@@ -755,8 +755,9 @@ namespace kolsky::scenes
                   window.push_back(i);
               }
           }
-          const auto fit = report_gauge_elasticity(S, gauge_x, gauges_.specimen_radius, diameter, thickness, window,
-                                                   direct_force_in, direct_force_out, sg_strain_xx, sg_strain);
+          const auto fit = report_gauge_elasticity(
+            S, disc_gauge_stress(gauge_x, gauges_.specimen_radius, diameter, thickness, flattening), window,
+            direct_force_in, direct_force_out, sg_strain_xx, sg_strain);
           if (fit.measured)
             std::cout << "shpb: disc elastic modulus " << fit.modulus / 1e9 << " GPa, Poisson's ratio " << fit.poisson
                       << " (SG1, " << fit.samples << " samples in equilibrium before cracking; "

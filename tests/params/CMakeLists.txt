@@ -23,3 +23,13 @@ if(shpb IN_LIST KOLSKY_SCENES AND brazilian IN_LIST KOLSKY_SCENES)
                    ${CMAKE_SOURCE_DIR}/params/shpb-granite-test1.prm
                    ${CMAKE_SOURCE_DIR}/params/brazilian-granite-static.prm)
 endif()
+
+# 4. The uniaxial block is of the main job's granite: its particle law,
+#    seed, thickness, minerals and grain boundaries.
+if(shpb IN_LIST KOLSKY_SCENES AND uniaxial_compression IN_LIST KOLSKY_SCENES)
+  add_test(NAME params.same_material_uniaxial_and_main
+           COMMAND ${KOLSKY_PYTHON} ${CMAKE_SOURCE_DIR}/tests/params/same_disc.py
+                   ${CMAKE_SOURCE_DIR}/params/shpb-granite-test1.prm
+                   ${CMAKE_SOURCE_DIR}/params/uniaxial-granite-static.prm
+                   "Minerals,Intergranular,Specimen/Thickness,Specimen/Radius mean,Specimen/Radius std,Specimen/Minimum radius,Specimen/Radius ratio,Specimen/Seed")
+endif()

@@ -9,6 +9,7 @@ EXPECTED holds one check a line ('#' starts a comment):
     <summary.key>  ~   VALUE  RELTOL    |value - VALUE| <= RELTOL * |VALUE|
     <summary.key>  ==  VALUE  ABSTOL    |value - VALUE| <= ABSTOL
     <summary.key>  is  TEXT             a string (or true/false) equals TEXT
+    <summary.key>  absent              the summary has no such key
     (list elements are key.0, key.1, ...)
     exit           CODE                 the run's exit code (default 0)
     stderr         TEXT...              stderr contains TEXT (the rest of the line)
@@ -82,6 +83,16 @@ def main():
             if summary is None:
                 break
             key, op = words[0], words[1]
+            if op == 'absent':
+                try:
+                    lookup(summary, key)
+                    ok = False
+                except KeyError:
+                    ok = True
+                print(('ok    ' if ok else 'FAIL  ') + '%s absent' % key)
+                if not ok:
+                    failures.append('line %d: the summary has %s, expected none' % (number, key))
+                continue
             try:
                 value = lookup(summary, key)
             except KeyError:

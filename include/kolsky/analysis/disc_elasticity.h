@@ -7,16 +7,25 @@
 
 namespace kolsky::analysis
 {
-  /// The stress of a disc of diameter D under two opposite point loads along
-  /// x at (+-D/2, 0) (Flamant's solution for each load plus a uniform
-  /// tension), in units of sigma_t = 2 P / (pi D t): {sigma_xx, sigma_yy,
+  /// The stress of a disc of diameter D loaded along x, in units of sigma_t =
+  /// 2 P / (pi D t) with P the resultant of each load: {sigma_xx, sigma_yy,
   /// sigma_xy} at (x, y).
-  std::array<double, 3> disc_stress(double x, double y, double diameter);
+  /// - half_angle = 0: two opposite point loads at (+-D/2, 0) (Flamant's
+  ///   solution for each load plus a uniform tension).
+  /// - half_angle = alpha > 0: a uniform radial pressure on the two arcs within
+  ///   alpha of the axis (Hondros), the usual model of a flattened disc whose
+  ///   flats span the loading angle 2 alpha. It is the sum of the point-load
+  ///   fields along every diameter through the arcs, so it is exact for that
+  ///   pressure; at the centre it gives sigma_yy = (sin 2a - a) / sin a and
+  ///   sigma_xx = -(sin 2a + a) / sin a.
+  std::array<double, 3> disc_stress(double x, double y, double diameter, double half_angle = 0);
 
   /// The mean of that stress over a gauge circle of radius r at (x, y), by
   /// quadrature: {p, q} with mean sigma_yy = p sigma_t and mean sigma_xx =
-  /// -q sigma_t. A small gauge at x on the axis gives {1, D (2/(D - 2x) + 2/(D + 2x)) - 1}.
-  std::array<double, 2> gauge_stress_ratios(double x, double y, double radius, double diameter);
+  /// -q sigma_t. A small gauge at x on the axis of a point-loaded disc gives
+  /// {1, D (2/(D - 2x) + 2/(D + 2x)) - 1}.
+  std::array<double, 2> gauge_stress_ratios(double x, double y, double radius, double diameter,
+                                            double half_angle = 0);
 
   /// The elastic constants of a disc from a strain gauge whose mean stress is
   /// sigma_yy = p sigma_t, sigma_xx = -q sigma_t: with eps_yy = (p + nu q)

@@ -11,8 +11,10 @@
 #include <kolsky/scenes/scene.h>
 #include <kolsky/scenes/specimen.h>
 
+#include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,7 @@ namespace kolsky::scenes
     std::size_t grains = 0;
     double x_min = 0, x_max = 0, y_min = 0, y_max = 0; ///< bounding box of the particles [m]
     double diameter = 0; ///< D of the stress formula (across the flats' normal if flattened) [m]
+    bool rectangle = false; ///< a rectangular block (the uniaxial test's), not a disc
 
     /// The bounding-box centre [m].
     dem::Vec2 centre() const { return {0.5 * (x_min + x_max), 0.5 * (y_min + y_max)}; }
@@ -91,15 +94,30 @@ namespace kolsky::scenes
   /// The energy account at the end of a run into the summary ("energy.").
   void report_energies(io::Summary &summary, const dem::Energies &energies);
 
-  /// The disc's E and nu from each gauge on the loading axis: gauge g at x =
-  /// gauge_x[g] from the disc centre, of radius gauge_radius; the samples in
-  /// `window` of the loaded faces' forces (force_a, force_b) and the gauges'
-  /// strains fitted to the point-load disc solution (analysis::
-  /// fit_disc_elasticity). Gauges within 0.45 D of a face are left out.
-  /// Writes specimen_gauges.SGk.* and, for SG1, specimen.elastic_modulus_Pa
-  /// and specimen.poisson_ratio; returns SG1's fit.
-  analysis::DiscElasticity report_gauge_elasticity(io::Summary &summary, const std::vector<double> &gauge_x,
-                                                   double gauge_radius, double diameter, double thickness,
+  /// How the gauges on the loading axis see the load: gauge g's mean stress
+  /// is sigma_yy = p sigma, sigma_xx = -q sigma, where sigma = stress_per_force_sum
+  /// (F_a + F_b) is the stress the scene reports, F_a and F_b the loaded faces'
+  /// forces.
+  struct GaugeStressState
+  {
+    std::string solution;            ///< the static solution, named in the summary
+    double stress_per_force_sum = 0; ///< [1/m^2]
+    std::vector<std::optional<std::array<double, 2>>> ratios; ///< {p, q} of each gauge; none where it does not hold
+  };
+
+  /// A disc's: sigma = 2 P / (pi D t) with P the faces' mean force, {p, q}
+  /// from the point-load solution for a plain disc and Hondros' pressure over
+  /// the loading angle for a flattened one (flattening_deg > 0); gauges
+  /// within 0.45 D of a face are left out.
+  GaugeStressState disc_gauge_stress(const std::vector<double> &gauge_x, double gauge_radius, double diameter,
+                                     double thickness, double flattening_deg);
+
+  /// E and nu from each gauge: the samples in `window` of the faces' forces
+  /// (force_a, force_b) and the gauges' strains fitted to the stress state
+  /// (analysis::fit_disc_elasticity). Writes specimen_gauges.SGk.* and, for
+  /// SG1, specimen.elastic_modulus_Pa, specimen.poisson_ratio and
+  /// specimen.elastic_fit_solution; returns SG1's fit.
+  analysis::DiscElasticity report_gauge_elasticity(io::Summary &summary, const GaugeStressState &state,
                                                    const std::vector<std::size_t> &window,
                                                    const std::vector<double> &force_a,
                                                    const std::vector<double> &force_b,

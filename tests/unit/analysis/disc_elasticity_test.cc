@@ -111,3 +111,56 @@ TEST(DiscElasticity, RefusesWhatIsNotElastic)
   EXPECT_FALSE(fit_disc_elasticity(sigma, grow, grow, centre).measured); // eps_xx in tension
   EXPECT_THROW(fit_disc_elasticity(sigma, zero, {0}, centre), std::invalid_argument);
 }
+
+namespace
+{
+  /// Hondros' closed form on the loaded diameter of a disc under a uniform radial
+  /// pressure on the arcs within alpha of the axis, in units of sigma_t = 2 P /
+  /// (pi D t) with P = 2 p R t sin(alpha): {sigma_xx, sigma_yy} at x.
+  std::array<double, 2> hondros_axis(double x, double diameter, double alpha)
+  {
+    const double rho_sq = std::pow(2 * x / diameter, 2);
+    const double a = (1 - rho_sq) * std::sin(2 * alpha) / (1 - 2 * rho_sq * std::cos(2 * alpha) + rho_sq * rho_sq);
+    const double b = std::atan((1 + rho_sq) / (1 - rho_sq) * std::tan(alpha));
+    return {{-(a + b) / std::sin(alpha), (a - b) / std::sin(alpha)}};
+  }
+} // namespace
+
+TEST(DiscElasticity, LoadedArcFieldMatchesHondrosOnTheAxis)
+{
+  const double D = 0.05, R = 0.5 * D;
+  for (const double alpha_deg : {5.0, 10.0, 20.0})
+    {
+      const double alpha = alpha_deg * M_PI / 180;
+      const auto centre = disc_stress(0, 0, D, alpha);
+      EXPECT_NEAR(centre[1], (std::sin(2 * alpha) - alpha) / std::sin(alpha), 1e-4) << alpha_deg;
+      EXPECT_NEAR(centre[0], -(std::sin(2 * alpha) + alpha) / std::sin(alpha), 1e-4) << alpha_deg;
+      for (const double x : {0.004, 0.0125, -0.0125, 0.02})
+        {
+          const auto s = disc_stress(x, 0, D, alpha);
+          const auto h = hondros_axis(x, D, alpha);
+          EXPECT_NEAR(s[0], h[0], 1e-4 * std::abs(h[0])) << alpha_deg << " deg, x = " << x;
+          EXPECT_NEAR(s[1], h[1], 1e-4 * std::max(1.0, std::abs(h[1]))) << alpha_deg << " deg, x = " << x;
+          EXPECT_NEAR(s[2], 0.0, 1e-9);
+        }
+      // Away from the arcs the rim carries no traction.
+      for (double theta = alpha + 0.1; theta < M_PI - alpha - 0.09; theta += 0.1)
+        {
+          const double c = std::cos(theta), n = std::sin(theta);
+          const auto s = disc_stress(R * c, R * n, D, alpha);
+          EXPECT_NEAR(s[0] * c + s[2] * n, 0.0, 1e-6) << theta;
+          EXPECT_NEAR(s[2] * c + s[1] * n, 0.0, 1e-6) << theta;
+        }
+      // A small gauge sees the point values.
+      const auto g = gauge_stress_ratios(0.0125, 0, 1e-5, D, alpha);
+      const auto h = hondros_axis(0.0125, D, alpha);
+      EXPECT_NEAR(g[0], h[1], 1e-4);
+      EXPECT_NEAR(g[1], -h[0], 1e-4 * std::abs(h[0]));
+    }
+  // A narrow arc is a point load.
+  const auto narrow = disc_stress(0.0125, 0.003, D, 1e-4), point = disc_stress(0.0125, 0.003, D);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(narrow[k], point[k], 1e-5);
+  EXPECT_THROW(disc_stress(0, 0, D, -0.1), std::invalid_argument);
+  EXPECT_THROW(disc_stress(0, 0, D, M_PI / 2), std::invalid_argument);
+}

@@ -15,12 +15,23 @@ using kolsky::io::ResultsFile;
 
 namespace
 {
-  std::string temp_file(const std::string &name)
+  /// A file in a directory of its own that is removed with it.
+  struct ScratchFile
   {
-    const auto dir = std::filesystem::temp_directory_path() / ("kolsky_io_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    return (dir / name).string();
-  }
+    explicit ScratchFile(const std::string &name)
+      : dir(std::filesystem::temp_directory_path() / ("kolsky_io_test_" + std::to_string(::getpid())))
+      , path((dir / name).string())
+    {
+      std::filesystem::create_directories(dir);
+    }
+    ~ScratchFile()
+    {
+      std::error_code ignored;
+      std::filesystem::remove_all(dir, ignored);
+    }
+    const std::filesystem::path dir;
+    const std::string path;
+  };
 
   /// Reads a 1-D double dataset with the plain HDF5 API, independently of ResultsFile.
   std::vector<double> read_dataset(const std::string &file, const std::string &path)
@@ -45,7 +56,8 @@ namespace
 
 TEST(ResultsFile, SeriesAndScalarsRoundTrip)
 {
-  const std::string path = temp_file("roundtrip.h5");
+  const ScratchFile scratch("roundtrip.h5");
+  const std::string &path = scratch.path;
   {
     ResultsFile results(path);
     auto &series = results.create_series("energy", {{"time", "s"}, {"kinetic", "J"}});
@@ -102,7 +114,8 @@ TEST(ResultsFile, UnwritablePathIsASentence)
 // to its last flush.
 TEST(ResultsFile, SurvivesSigkillAfterFlush)
 {
-  const std::string path = temp_file("killed.h5");
+  const ScratchFile scratch("killed.h5");
+  const std::string &path = scratch.path;
   int ready[2];
   ASSERT_EQ(pipe(ready), 0);
   const pid_t child = fork();
