@@ -109,10 +109,10 @@ namespace kolsky::scenes
                       "'Post-peak travel' since the peak force without passing it, and the force is below this "
                       "fraction of the peak. A split plain disc keeps some load on its wedged halves.");
           prm.declare("Post-peak travel", "2e-3", Double(0),
-                      "That closing beyond the peak, as a fraction of D (of the block's length along x). A rim particle crushed out from under a "
-                      "platen drops the force until the platen, closing at its speed, meets the rim beside it, up "
-                      "to (d/2)^2 / D further for particles of diameter d, and the force then climbs past its "
-                      "earlier peak: that was not the disc's failure.");
+                      "That closing beyond the peak, as a fraction of D (of the block's length along x). A rim "
+                      "particle crushed out from under a platen drops the force until the platen, closing at its "
+                      "speed, meets the rim beside it, up to (d/2)^2 / D further for particles of diameter d, and "
+                      "the force then climbs past its earlier peak: that was not the disc's failure.");
           prm.declare("Energy growth limit", "0.05", Double(0),
                       "Stop with an error when the energy balance residual exceeds this fraction of the input work "
                       "(a numerical blow-up).");
@@ -134,19 +134,23 @@ namespace kolsky::scenes
 
       void parse_parameters(const core::ParameterSet &prm) override
       {
-        source_.parse(prm, recipe_);
-        if (source_.source == "build")
+        {
+          auto s = prm.subsection("Specimen source");
+          built_ = prm.get("Source") == "build";
+        }
+        if (built_)
           {
             auto s = prm.subsection("Specimen");
             if (test_ == PlatenTest::uniaxial)
               prm.require(prm.get("Shape") == "rectangle", "Shape",
-                          "rectangle: the uniaxial_compression scene loads a block along x (Width its length, "
-                          "Height its breadth); a disc's test is Scene = brazilian");
+                          "expected Shape = rectangle: the uniaxial_compression scene loads a block along x "
+                          "(Width its length, Height its breadth); a disc's test is Scene = brazilian");
             else
               prm.require(prm.get("Shape") == "disc", "Shape",
-                          "disc: the brazilian scene loads a disc across its diameter; a block's test is Scene = "
-                          "uniaxial_compression");
+                          "expected Shape = disc: the brazilian scene loads a disc across its diameter; a block's "
+                          "test is Scene = uniaxial_compression");
           }
+        source_.parse(prm, recipe_);
         {
           auto s = prm.subsection("Platens");
           velocity_ = prm.get_positive("Velocity");
@@ -177,6 +181,7 @@ namespace kolsky::scenes
 
     private:
       PlatenTest test_;
+      bool built_ = true;
       SpecimenSource source_;
       SpecimenRecipe recipe_;
       double velocity_ = 0.05, modulus_ = 210e9, ratio_ = 2.5, friction_ = 0.3;

@@ -130,6 +130,11 @@ namespace kolsky::scenes
           prm.declare("Energy growth limit", "0.05", Double(0),
                       "Stop with an error when the DEM energy balance residual exceeds this fraction of the "
                       "input work (a numerical blow-up).");
+          prm.declare("Local damping", "0", Double(0, 1),
+                      "PFC local damping alpha of the disc's particles. 0, none, is the default for a dynamic "
+                      "test (SPEC 2.3): damping takes work from the waves and the cracks that a real rock keeps. "
+                      "It is here for comparison with PFC studies that keep the quasi-static 0.7; the work it "
+                      "removes is accounted (energy.damping_work_J).");
         }
         {
           auto s = prm.subsection("Gauges");
@@ -177,6 +182,7 @@ namespace kolsky::scenes
           wake_margin_ = prm.get_double("Wake margin");
           specimen_time_ = prm.get_positive("Specimen time");
           energy_limit_ = prm.get_positive("Energy growth limit");
+          local_damping_ = prm.get_double("Local damping");
         }
         {
           auto s = prm.subsection("Gauges");
@@ -224,6 +230,7 @@ namespace kolsky::scenes
       SpecimenRecipe recipe_;
       double wall_modulus_ = 210e9, wall_ratio_ = 2.5, wall_friction_ = 0, bar_contact_factor_ = 10;
       double dt_requested_ = 0, wake_margin_ = 10e-6, specimen_time_ = 160e-6, energy_limit_ = 0.05;
+      double local_damping_ = 0;
       GaugeSettings gauges_;
       double sample_interval_ = 0.1e-6, dem_interval_ = 1e-6;
       CrackPatternSettings crack_pattern_;
@@ -298,6 +305,7 @@ namespace kolsky::scenes
           dem::ModelOptions options;
           options.threads = ctx.threads;
           options.loading_axis = 0.0; // bars along x
+          options.local_damping = local_damping_;
           disc = make_disc_specimen(ctx, source_, recipe_, options);
         }
       dem::Model *model = disc.model.get();
@@ -422,6 +430,7 @@ namespace kolsky::scenes
             }
           else
             dt_coupled = stable;
+          S.set("integration.local_damping", local_damping_);
           S.set("time_step.coupled_s", dt_coupled);
           S.set("time_step.stable_s", stable);
           S.set("time_step.limited_by", coupled->stable_time_step_limiter());

@@ -27,3 +27,6 @@ kolsky_scene_test(PREFIX params NAME brazilian_without_specimen SCENE brazilian 
 kolsky_scene_test(PREFIX params NAME brazilian_still_platens SCENE brazilian PRM ${good_brazilian})
 kolsky_scene_test(PREFIX params NAME front_origin_at_the_rim SCENE specimen PRM ${good_specimen})
 kolsky_scene_test(PREFIX params NAME front_origin_beyond_the_flat SCENE shpb PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_splitting.prm)
+kolsky_scene_test(PREFIX params NAME brazilian_block SCENE brazilian PRM ${good_brazilian})
+kolsky_scene_test(PREFIX params NAME uniaxial_disc SCENE uniaxial_compression
+                  PRM ${CMAKE_SOURCE_DIR}/tests/scenes/uniaxial_compression.prm)
