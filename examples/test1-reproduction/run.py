@@ -58,6 +58,13 @@ PAPER = {'particles': 68693, 'grains': 2052, 'peak_MPa': 29.5, 'time_of_peak_us'
          'splitting_start_x_mm': 'near 0 ("initiated from the middle part")'}
 
 
+def xi_window(window):
+    """The |xi| <= 5 % window in us, or 'none' when the faces never agreed."""
+    if not window or None in window:
+        return 'none'
+    return '%.0f-%.0f' % tuple(x * 1e6 for x in window)
+
+
 def disc_transit(folder):
     """Time from the incident face's first load to the transmitted face's (s),
     both at 2 % of the incident face's peak force, and that peak (N)."""
@@ -94,7 +101,7 @@ def collect(folder, name, what):
         'time_of_peak_us': s['time_of_peak_s'] * 1e6,
         'stress_rate_GPa_s': s['stress_rate_Pa_per_s'] / 1e9,
         'strain_rate_s': s['strain_rate_per_s'],
-        'xi_window_us': '%.0f-%.0f' % tuple(x * 1e6 for x in s['equilibrium_window_xi_s']),
+        'xi_window_us': xi_window(s.get('equilibrium_window_xi_s')),
         'crack_velocity_m_s': s.get('crack_velocity_m_per_s', float('nan')),
         'crack_velocity_sg3_m_s': s.get('crack_velocity_sg1_sg3_m_per_s', float('nan')),
         'crack_velocity_cracks_m_s': s.get('crack_velocity_from_first_cracks_m_per_s', float('nan')),

@@ -130,7 +130,7 @@ namespace kolsky::analysis
     };
     const auto h0 = hops_from(0), h1 = hops_from(1);
 
-    std::vector<double> time, abs_x;
+    std::vector<double> time, abs_x, abs_y;
     std::size_t tension = 0;
     const CrackPoint *earliest = nullptr;
     for (std::size_t k = 0; k < cracks.size(); ++k)
@@ -144,6 +144,7 @@ namespace kolsky::analysis
         m.members.push_back(k);
         time.push_back(c.time);
         abs_x.push_back(std::abs(c.x));
+        abs_y.push_back(std::abs(c.y));
         tension += !c.shear;
         if (!earliest || c.time < earliest->time)
           earliest = &c;
@@ -160,6 +161,8 @@ namespace kolsky::analysis
     m.first_x = earliest->x;
     m.first_y = earliest->y;
     std::tie(m.nucleation_median_abs_x, m.nucleation_count) = median_of_earliest(time, abs_x);
+    std::nth_element(abs_y.begin(), abs_y.begin() + abs_y.size() / 2, abs_y.end());
+    m.median_abs_y = abs_y[abs_y.size() / 2];
     return m;
   }
 } // namespace kolsky::analysis

@@ -265,6 +265,7 @@ namespace kolsky::scenes
         S.set("cracks.macro_crack.first_y_m", m.first_y);
         S.set("cracks.macro_crack.nucleation_median_abs_x_m", m.nucleation_median_abs_x);
         S.set("cracks.macro_crack.nucleation_count", m.nucleation_count);
+        S.set("cracks.macro_crack.median_abs_y_m", m.median_abs_y);
       }
     else
       S.set("cracks.macro_crack", "not found: " + m.why_not);

@@ -121,8 +121,8 @@ TEST(MacroCrack, KeepsOnlyTheBondsBetweenTheTwoHalves)
                                        {6e-6, -1e-3, 0, false},  // 4-0: straight across
                                        {7e-6, 6e-3, 1e-4, true}, // 3-2: straight across, shear
                                        {2e-6, 8e-3, 0, false},   // 4-5: to a particle beside one half only
-                                       {8e-6, 4e-3, 0, false},   // 2-6: to the particle between the halves
-                                       {9e-6, -7e-3, 0, false}}; // 6-3: the same, on the other side
+                                       {8e-6, 4e-3, 3e-4, false},   // 2-6: to the particle between the halves
+                                       {9e-6, -7e-3, -5e-4, false}}; // 6-3: the same, on the other side
   const std::vector<std::uint32_t> first{0, 2, 4, 3, 4, 2, 6}, second{2, 3, 0, 2, 5, 6, 3};
   const auto m = measure_macro_crack(cracks, first, second, intact, fragment_of, volume);
   ASSERT_TRUE(m.found);
@@ -134,6 +134,8 @@ TEST(MacroCrack, KeepsOnlyTheBondsBetweenTheTwoHalves)
   // At least five of the earliest: all five, |x| = 2, 1, 6, 4, 7 mm, median 4 mm.
   EXPECT_EQ(m.nucleation_count, 5u);
   EXPECT_DOUBLE_EQ(m.nucleation_median_abs_x, 4e-3);
+  // Off the axis by |y| = 0, 0, 0.1, 0.3, 0.5 mm: median 0.1 mm.
+  EXPECT_DOUBLE_EQ(m.median_abs_y, 1e-4);
   // With no band, only the bonds broken straight between the halves count.
   const auto line = measure_macro_crack(cracks, first, second, intact, fragment_of, volume, 0);
   EXPECT_EQ(line.members, (std::vector<std::size_t>{1, 2, 3}));
