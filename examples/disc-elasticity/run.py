@@ -52,8 +52,8 @@ def disc_loading(modulus):
 
 
 def gauges(summary):
-    g = summary['specimen_gauges']
-    return [g[k] for k in sorted(g, key=lambda k: int(k[2:]))]
+    g = summary['specimen_gauges']  # SG1, SG2, ... and, when the run warns, 'warning'
+    return [g[k] for k in sorted((k for k in g if k.startswith('SG')), key=lambda k: int(k[2:]))]
 
 
 def main():

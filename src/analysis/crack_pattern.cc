@@ -20,6 +20,16 @@ namespace kolsky::analysis
     return 2 * upper_half;
   }
 
+  namespace
+  {
+    /// The upper median (the middle one of an odd count); reorders `values`.
+    double upper_median(std::vector<double> &values)
+    {
+      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+      return values[values.size() / 2];
+    }
+  } // namespace
+
   std::pair<double, std::size_t> median_of_earliest(const std::vector<double> &time, const std::vector<double> &value)
   {
     if (time.size() != value.size())
@@ -34,8 +44,7 @@ namespace kolsky::analysis
     std::vector<double> earliest;
     for (std::size_t k = 0; k < n; ++k)
       earliest.push_back(value[order[k]]);
-    std::nth_element(earliest.begin(), earliest.begin() + n / 2, earliest.end());
-    return {earliest[n / 2], n};
+    return {upper_median(earliest), n};
   }
 
   SplittingPattern measure_splitting(const std::vector<CrackPoint> &cracks, const SplittingGeometry &g)
@@ -161,8 +170,7 @@ namespace kolsky::analysis
     m.first_x = earliest->x;
     m.first_y = earliest->y;
     std::tie(m.nucleation_median_abs_x, m.nucleation_count) = median_of_earliest(time, abs_x);
-    std::nth_element(abs_y.begin(), abs_y.begin() + abs_y.size() / 2, abs_y.end());
-    m.median_abs_y = abs_y[abs_y.size() / 2];
+    m.median_abs_y = upper_median(abs_y);
     return m;
   }
 } // namespace kolsky::analysis

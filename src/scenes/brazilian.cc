@@ -134,11 +134,12 @@ namespace kolsky::scenes
 
       void parse_parameters(const core::ParameterSet &prm) override
       {
+        bool built = true;
         {
           auto s = prm.subsection("Specimen source");
-          built_ = prm.get("Source") == "build";
+          built = prm.get("Source") == "build";
         }
-        if (built_)
+        if (built)
           {
             auto s = prm.subsection("Specimen");
             if (test_ == PlatenTest::uniaxial)
@@ -181,7 +182,6 @@ namespace kolsky::scenes
 
     private:
       PlatenTest test_;
-      bool built_ = true;
       SpecimenSource source_;
       SpecimenRecipe recipe_;
       double velocity_ = 0.05, modulus_ = 210e9, ratio_ = 2.5, friction_ = 0.3;
@@ -207,11 +207,15 @@ namespace kolsky::scenes
                                (disc.rectangle ? "rectangular block" : "disc") + "; the " + scene +
                                " scene loads a " + (uniaxial ? "block" : "disc"));
       dem::Model &model = *disc.model;
-      // The reported stress: 2 P / (pi D t) across the disc, P / (H t) along the block.
       const double thickness = model.thickness(), diameter = disc.diameter;
       const double length = disc.x_max - disc.x_min, breadth = disc.y_max - disc.y_min;
-      const double stress_per_force_sum =
-        uniaxial ? 1 / (2 * breadth * thickness) : 1 / (M_PI * diameter * thickness);
+      // The reported stress, 2 P / (pi D t) across the disc and P / (H t) along
+      // the block, is the one the gauges' static solution is written in.
+      const GaugeStressState gauge_state =
+        uniaxial ? block_gauge_stress(gauge_positions_, gauge_radius_, length, breadth, thickness)
+                 : disc_gauge_stress(gauge_positions_, gauge_radius_, diameter, thickness, source_.flattening_deg);
+      const double stress_per_force_sum = gauge_state.stress_per_force_sum;
+      const double post_peak_closing = post_peak_travel_ * (uniaxial ? length : diameter);
 
       auto platen = [&](double x, double direction, const std::string &name) {
         dem::WallSpec w;
@@ -293,7 +297,7 @@ namespace kolsky::scenes
               if (sigma > peak)
                 peak = sigma, peak_time = model.time(), peak_left = f_left, peak_right = f_right;
               const bool failed = !model.cracks().empty() && sigma < post_peak_ * peak &&
-                                  2 * velocity_ * (model.time() - peak_time) >= post_peak_travel_ * (uniaxial ? length : diameter);
+                                  2 * velocity_ * (model.time() - peak_time) >= post_peak_closing;
               if (model.time() >= next_sample || failed)
                 {
                   next_sample += sample_interval_;
@@ -392,10 +396,7 @@ namespace kolsky::scenes
               std::abs(2 * (force_left[i] - force_right[i]) / sum) <= equilibrium_tolerance_)
             window.push_back(i);
         }
-      const GaugeStressState state =
-        uniaxial ? block_gauge_stress(gauge_positions_, gauge_radius_, length, breadth, thickness)
-                 : disc_gauge_stress(gauge_positions_, gauge_radius_, diameter, thickness, source_.flattening_deg);
-      const auto fit = report_gauge_elasticity(S, state, window, force_left, force_right, eps_xx, eps_yy);
+      const auto fit = report_gauge_elasticity(S, gauge_state, window, force_left, force_right, eps_xx, eps_yy);
       if (uniaxial)
         report_platen_modulus(S, window, time, force_left, force_right, 2 * velocity_, length, stress_per_force_sum);
 

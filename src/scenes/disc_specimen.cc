@@ -29,8 +29,9 @@ namespace kolsky::scenes
                 "wide instead of a line; degrees, 0 keeps the full disc. Source = build packs the flattened "
                 "outline, with its rim row of particles along each flat; Source = file cuts the loaded disc "
                 "at the flats, which leaves them rough at the particle scale. The reported stress stays "
-                "2 P / (pi D t); Hondros' solution puts the centre's stress at (sin 2 alpha - alpha) / alpha "
-                "times that: 0.96 at 20 deg, 0.84 at 40 deg.");
+                "2 P / (pi D t); Hondros' solution, with P the resultant of the pressure on each flat, puts "
+                "the centre's stress at (sin 2 alpha - alpha) / sin alpha times that: 0.96 at 20 deg, 0.86 at "
+                "40 deg.");
   }
 
   void SpecimenSource::parse(const core::ParameterSet &prm, SpecimenRecipe &recipe)

@@ -70,7 +70,7 @@ namespace kolsky::analysis
     double nucleation_median_abs_x = 0;
     std::size_t nucleation_count = 0;
     /// Median distance of its cracks from the loading axis (y = 0): small
-    /// for a split along the axis, a quarter of the height for no preference.
+    /// for a split along the axis, 0.40 R for cracks spread evenly over a disc.
     double median_abs_y = 0;
     std::vector<std::size_t> members; ///< indices of its cracks in the list measured
     std::string why_not;

@@ -21,8 +21,7 @@ namespace kolsky::scenes
   /// and the uniaxial compressive strength against (42.3 GPa, 0.21, 129.6
   /// MPa). E and nu come from gauges in the block's uniform middle, where
   /// sigma_xx = -P / (H t) and sigma_yy = 0, fitted from 10 % to 50 % of the
-  /// peak; the platens' closure gives a second, softer modulus. The bonded
-  /// contacts' linear part bears compression only, so a block in compression
-  /// is stiffer than a Brazilian disc's tensile diameter reads.
+  /// peak; the platens' closure gives a second, softer modulus (it includes
+  /// the platen contacts and the end zones).
   std::unique_ptr<Scene> make_uniaxial_compression_scene();
 } // namespace kolsky::scenes
