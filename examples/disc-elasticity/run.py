@@ -60,7 +60,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--kolsky')
     ap.add_argument('--out', default=os.path.join(HERE, 'output'))
-    ap.add_argument('--moduli', default='10e9,16e9,25e9,30e9,32e9')
+    ap.add_argument('--moduli', default='8.5e9,9e9,10e9,15e9,30e9')
     ap.add_argument('--report-only', action='store_true')
     args = ap.parse_args()
     try:

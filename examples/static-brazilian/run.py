@@ -14,7 +14,7 @@ non-homogeneous parts (contacts that form during loading, the finite platen
 speed) leave. --velocities adds runs at other platen speeds: the strength
 must not depend on the speed when the loading is quasi-static.
 
-usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--velocities 0.25,0.05] [--threads N]
+usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--velocities 0.05,0.25] [--threads N]
                                [--report-only]
 
 Writes FOLDER/static.md and FOLDER/static.csv.
@@ -47,8 +47,8 @@ def static_file_value(section, entry):
 
 
 def calibrated_scale():
-    """The calibrated file's strength scale: its intergranular tensile strength
-    over Table 3's 23 MPa."""
+    """The calibrated file's tensile-strength scale: its intergranular tensile
+    strength over Table 3's 23 MPa (its cohesions are scaled for the UCS)."""
     return static_file_value('Intergranular', 'Tensile strength') / 23e6
 
 
@@ -103,7 +103,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--kolsky')
     ap.add_argument('--out', default=os.path.join(HERE, 'output'))
-    ap.add_argument('--velocities', default='0.25', help='platen speeds of the calibrated disc, m/s')
+    ap.add_argument('--velocities', default='0.05', help='platen speeds of the calibrated disc, m/s')
     ap.add_argument('--threads', type=int, default=0)
     ap.add_argument('--report-only', action='store_true')
     args = ap.parse_args()

@@ -28,10 +28,11 @@ PLAIN = ['Specimen source/Flattening angle=0']
 RAMP_150 = ['Pulse/Amplitude=150e6', 'Pulse/Rise=100e-6']
 # name -> (what changes, --set overrides on top of the main job)
 CASES = {
-    'main': ('the main job: Table 3 with IG moduli (30 GPa) and bond strengths (x 1.10) calibrated to the '
-             'granite\'s E = 42.3 GPa and static Brazilian strength 13.3 MPa, the paper\'s force-only bond '
-             'stresses (Beta = 0), a flattened disc (2 alpha = 20 deg) packed from near its rim, smooth ramp of '
-             '110 MPa rising in 70 us', []),
+    'main': ('the main job: Table 3 with bonded contacts elastic in shear (eq. 9), IG moduli (9 GPa), tensile '
+             'strengths (x 0.93) and cohesions (x 0.75) calibrated to the granite\'s E = 42.3 GPa, nu = 0.21, '
+             'static Brazilian strength 13.3 MPa and UCS 129.6 MPa, the paper\'s force-only bond stresses '
+             '(Beta = 0), a flattened disc (2 alpha = 20 deg) packed from near its rim, smooth ramp of 130 MPa '
+             'rising in 70 us', []),
     'main-seed2': ('the main job with packing, grains and strengths drawn from seed 2', ['Specimen/Seed=2']),
     'main-centre-start': ('the packing\'s front started at the centre (the default, and earlier main jobs): a '
                           'stiffer, ordered core', ['Specimen/Front origin=0, 0']),
@@ -41,10 +42,14 @@ CASES = {
     'main-plain-450MPa': ('the plain disc under a 450 MPa ramp', PLAIN + ['Pulse/Amplitude=450e6']),
     'main-beta1': ('bond stresses with the bending moment (Beta = 1, the code\'s default, PFC\'s parallel bond)',
                    ['Intergranular/Beta=1']),
+    'main-bonded-slip': ('the linear part of a bonded contact slides at mu |F_n| under its intact bond, as in PFC\'s '
+                         'linear parallel bond (Bonded contacts slide = true; the paper\'s eq. 9 keeps it elastic)',
+                         ['Intergranular/Bonded contacts slide=true']),
     'main-damped': ('PFC\'s quasi-static local damping 0.7 on the disc\'s particles (Integration/Local damping; '
                     'none by default in a dynamic test), as PFC studies of SHPB tests often keep it',
                     ['Integration/Local damping=0.7']),
-    'main-table3-strengths': ('Table 3\'s bond strengths as printed, the main job\'s divided by 1.10',
+    'main-table3-strengths': ('Table 3\'s bond strengths as printed (the main job\'s tensile strengths / 0.93, '
+                              'cohesions / 0.75)',
                               TABLE3_STRENGTHS),
     'table3': ('Table 3 as printed (IG moduli 0.2 GPa, E = 2.9 GPa, and its strengths), the plain disc, 150 MPa '
                'ramp rising in 100 us: the main job of earlier versions', TABLE3_IG_MODULI + TABLE3_STRENGTHS +

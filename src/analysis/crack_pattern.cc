@@ -22,6 +22,17 @@ namespace kolsky::analysis
 
   namespace
   {
+    /// {angle of the major axis from x in [0, 90] degrees, sqrt(lambda_max /
+    /// lambda_min)} of the symmetric second-moment tensor [[sxx, sxy], [sxy, syy]].
+    std::pair<double, double> principal_axis_of_moments(double sxx, double syy, double sxy)
+    {
+      const double mean = 0.5 * (sxx + syy), half_gap = std::hypot(0.5 * (sxx - syy), sxy);
+      const double major = mean + half_gap, minor = mean - half_gap;
+      // the major axis is at 0.5 atan2(2 sxy, sxx - syy) from x; folded into [0, 90]
+      const double angle = std::abs(0.5 * std::atan2(2 * sxy, sxx - syy)) * 180.0 / M_PI;
+      return {angle, minor > 0 ? std::sqrt(major / minor) : INFINITY};
+    }
+
     /// The upper median (the middle one of an odd count); reorders `values`.
     double upper_median(std::vector<double> &values)
     {
@@ -47,6 +58,26 @@ namespace kolsky::analysis
     return {upper_median(earliest), n};
   }
 
+  std::pair<double, double> principal_axis(const std::vector<double> &x, const std::vector<double> &y)
+  {
+    if (x.size() != y.size())
+      throw std::invalid_argument("principal_axis: the x and y lists differ in length");
+    const std::size_t n = x.size();
+    if (n < 3)
+      return {std::nan(""), std::nan("")};
+    double mx = 0, my = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      mx += x[k], my += y[k];
+    mx /= double(n), my /= double(n);
+    double sxx = 0, syy = 0, sxy = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        const double dx = x[k] - mx, dy = y[k] - my;
+        sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
+      }
+    return principal_axis_of_moments(sxx, syy, sxy);
+  }
+
   SplittingPattern measure_splitting(const std::vector<CrackPoint> &cracks, const SplittingGeometry &g)
   {
     if (!(g.radius > 0) || !(g.face_x > 0) || g.face_x > g.radius || !(g.contact_depth >= 0) ||
@@ -55,7 +86,7 @@ namespace kolsky::analysis
                                   "and a positive band half-width");
     SplittingPattern p;
     const double inner = g.face_x - g.contact_depth; // |x| < inner is outside the contact zones
-    std::vector<double> outside_time, outside_abs_x;
+    std::vector<double> outside_time, outside_abs_x, outside_x, outside_y;
     const CrackPoint *first = nullptr;
     std::size_t in_band = 0;
     for (const CrackPoint &c : cracks)
@@ -70,6 +101,8 @@ namespace kolsky::analysis
           {
             outside_time.push_back(c.time);
             outside_abs_x.push_back(std::abs(c.x));
+            outside_x.push_back(c.x);
+            outside_y.push_back(c.y);
             in_band += std::abs(c.y) < g.band_half_width;
             if (!first || c.time < first->time)
               first = &c;
@@ -77,6 +110,22 @@ namespace kolsky::analysis
       }
     p.axial_band_area_share = disc_strip_area(g.radius, g.band_half_width, inner) /
                               disc_strip_area(g.radius, g.radius, inner);
+    {
+      // Second moments of the region |x| < inner of the disc about its
+      // centre, by the midpoint rule across x: a chord of half-length
+      // h = sqrt(R^2 - x^2) holds 2 h x^2 dx and (2/3) h^3 dx.
+      const int n = 4000;
+      const double dx = 2 * inner / n;
+      double ixx = 0, iyy = 0;
+      for (int k = 0; k < n; ++k)
+        {
+          const double x = -inner + (k + 0.5) * dx;
+          const double h = std::sqrt(std::max(0.0, g.radius * g.radius - x * x));
+          ixx += 2 * h * x * x * dx;
+          iyy += 2.0 / 3.0 * h * h * h * dx;
+        }
+      std::tie(p.uniform_axis_angle, p.uniform_axis_elongation) = principal_axis_of_moments(ixx, iyy, 0.0);
+    }
     if (!first)
       return p;
     p.axial_band_tension_share = double(in_band) / double(outside_time.size());
@@ -85,6 +134,7 @@ namespace kolsky::analysis
     p.initiation_x = first->x;
     p.initiation_y = first->y;
     std::tie(p.early_median_abs_x, p.early_count) = median_of_earliest(outside_time, outside_abs_x);
+    std::tie(p.axis_angle, p.axis_elongation) = principal_axis(outside_x, outside_y);
     return p;
   }
 

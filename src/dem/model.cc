@@ -717,6 +717,7 @@ namespace kolsky::dem
     const double t     = opt_.thickness;
     const double beta  = params_.beta;
     const double zeta2 = 2 * opt_.viscous_damping;
+    const double hold_bonded = params_.bonded_contacts_slide ? 0.0 : 1.0;
     const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data();
     const double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data();
     const double *__restrict om = p_.omega.data(), *__restrict rad = p_.radius.data();
@@ -783,13 +784,16 @@ namespace kolsky::dem
             const double fn_lin = kn * g;
             const double trial  = fs_old + ks * dus;
             const double limit  = -k.mu * fn_lin;
-            // the Coulomb cap: +-limit when |trial| > limit (limit >= 0 while touching)
-            const double fs_new = max_of(-limit, min_of(limit, trial));
+            // the Coulomb cap: +-limit when |trial| > limit (limit >= 0 while
+            // touching); an intact bond holds its linear part unless
+            // bonded contacts slide (ContactParameters::bonded_contacts_slide)
+            const double held   = bonded * hold_bonded;
+            const double fs_new = held * trial + (1.0 - held) * max_of(-limit, min_of(limit, trial));
             const double fs_lin = on * fs_new;
             fsl[c]              = fs_lin;
             // a sliding contact dissipates (fs + fnew)(trial - fnew) / 2ks, one
             // that opens drops the energy fs^2 / 2ks of its spring
-            const double slides = std::fabs(trial) > limit ? 1.0 : 0.0;
+            const double slides = (1.0 - held) * (std::fabs(trial) > limit ? 1.0 : 0.0);
             const double has_ks = ks > 0.0 ? 1.0 : 0.0, had_fs = fs_old != 0.0 ? 1.0 : 0.0;
             slip_kind[u] = on * slides * has_ks * sliding +
                            (1.0 - on) * had_fs * (active * has_ks * opened_near + (1.0 - active) * opened_far);

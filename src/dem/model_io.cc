@@ -12,7 +12,7 @@ namespace kolsky::dem
 {
   namespace
   {
-    constexpr char magic[] = "KOLSKY-DEM-CHECKPOINT-1";
+    constexpr char magic[] = "KOLSKY-DEM-CHECKPOINT-2";
 
     class Writer
     {
@@ -114,6 +114,7 @@ namespace kolsky::dem
     for (auto &c : m.params_.transgranular)
       class_fields(io, c);
     io.pod(m.params_.beta);
+    io.pod(m.params_.bonded_contacts_slide);
 
     Particles &p = m.p_;
     io.vec(p.x), io.vec(p.y), io.vec(p.vx), io.vec(p.vy), io.vec(p.rotation), io.vec(p.omega);

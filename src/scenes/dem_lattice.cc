@@ -58,6 +58,9 @@ namespace kolsky::scenes
           prm.declare("Tensile strength", "105e6", Double(0), "Mean bond tensile strength sigma_t, Pa.");
           prm.declare("Tensile strength std", "0", Double(0), "Standard deviation of sigma_t, Pa.");
           prm.declare("Beta", "1.0", Double(0), "Weight of the bending moment in the bond's normal stress.");
+          prm.declare("Bonded contacts slide", "false", Bool(),
+                      "true: the linear part slides at mu |F_n| under an intact bond (PFC's linear parallel "
+                      "bond); false: mu is the residual friction of a broken contact (the paper's eq. 9).");
         }
         {
           auto s = prm.subsection("Loading");
@@ -126,6 +129,7 @@ namespace kolsky::scenes
           c.tensile_mean           = prm.get_double("Tensile strength");
           c.tensile_std            = prm.get_double("Tensile strength std");
           params_.beta             = prm.get_double("Beta");
+          params_.bonded_contacts_slide = prm.get_bool("Bonded contacts slide");
           prm.require(c.linear_stiffness_ratio > 0, "Linear stiffness ratio", "a positive ratio k_n/k_s");
           prm.require(c.bond_stiffness_ratio > 0, "Bond stiffness ratio", "a positive ratio kbar_n/kbar_s");
           prm.require(c.bond_modulus > 0, "Bond modulus", "a positive modulus in Pa (the lattice is bonded)");

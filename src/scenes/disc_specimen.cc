@@ -218,6 +218,8 @@ namespace kolsky::scenes
         S.set("cracks.central_tension_count", split.central_tension_count);
         S.set("cracks.axial_band_half_width_m", geometry.band_half_width);
         S.set("cracks.axial_band_area_share", split.axial_band_area_share);
+        S.set("cracks.uniform_axis_angle_deg", split.uniform_axis_angle);
+        S.set("cracks.uniform_axis_elongation", split.uniform_axis_elongation);
         if (split.initiation_found) // tensile cracks outside the contact zones
           {
             report.splitting_initiation_time = split.initiation_time;
@@ -229,6 +231,10 @@ namespace kolsky::scenes
                   std::hypot(split.initiation_x, split.initiation_y));
             S.set("cracks.splitting_early_median_abs_x_m", split.early_median_abs_x);
             S.set("cracks.splitting_early_count", split.early_count);
+            if (std::isfinite(split.axis_angle)) // three or more cracks
+              S.set("cracks.tension_axis_angle_deg", split.axis_angle);
+            if (std::isfinite(split.axis_elongation)) // not all on one line
+              S.set("cracks.tension_axis_elongation", split.axis_elongation);
           }
       }
 

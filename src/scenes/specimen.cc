@@ -155,6 +155,12 @@ namespace kolsky::scenes
           prm.declare("Beta", "1.0", Double(0),
                       "Weight of the bending moment in the bond stress of every bond, intergranular and "
                       "transgranular (SPEC 2.3): 1 is PFC's parallel bond, 0 the paper's force-only eqs. 6-8.");
+          prm.declare("Bonded contacts slide", "false", dealii::Patterns::Bool(),
+                      "Every bonded contact, intergranular and transgranular: true lets the linear part slide at "
+                      "mu |F_n| under its intact bond (PFC's linear parallel bond); false, the paper's eq. 9, makes "
+                      "mu the residual friction of the broken contact, so that a bonded contact is elastic in shear. "
+                      "Sliding under the bond raises the granite's Poisson's ratio from 0.22 to 0.42 (with 30 GPa "
+                      "grain boundaries).");
         }
       }
 
@@ -254,7 +260,8 @@ namespace kolsky::scenes
                prm.get_double("Cohesion std"),
                prm.get_double("Tensile strength"),
                prm.get_double("Tensile strength std")};
-          params_.beta = prm.get_double("Beta");
+          params_.beta                  = prm.get_double("Beta");
+          params_.bonded_contacts_slide = prm.get_bool("Bonded contacts slide");
           prm.require(c.linear_stiffness_ratio > 0, "Linear stiffness ratio", "a positive ratio");
           prm.require(c.bond_stiffness_ratio > 0, "Bond stiffness ratio", "a positive ratio");
         }

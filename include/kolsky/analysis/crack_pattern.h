@@ -47,7 +47,21 @@ namespace kolsky::analysis
     /// near face_x - contact_depth when it grows in from a contact zone.
     double early_median_abs_x = 0;
     std::size_t early_count = 0;
+    /// The direction the tensile cracks outside the contact zones line up
+    /// in: the major principal axis of their positions' covariance, as an
+    /// angle from the loading axis in [0, 90] degrees, and the elongation
+    /// sqrt(lambda_max / lambda_min) along it (1: no direction). A crack
+    /// along the loading axis gives a small angle and an elongation above 1;
+    /// the same region cracked evenly gives `uniform_axis_*`, which for
+    /// deep contact zones point across the axis (90 degrees).
+    double axis_angle = 0, axis_elongation = 0;
+    double uniform_axis_angle = 0, uniform_axis_elongation = 0;
   };
+
+  /// Principal axes of points: {angle of the major axis from x in [0, 90]
+  /// degrees, sqrt(lambda_max / lambda_min)} of their covariance; {NaN, NaN}
+  /// for fewer than three points, elongation infinity for points on a line.
+  std::pair<double, double> principal_axis(const std::vector<double> &x, const std::vector<double> &y);
 
   /// The median of `value` over the earliest tenth (at least five) of the
   /// entries in `time` order (ties keep their order), and how many that is;

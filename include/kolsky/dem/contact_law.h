@@ -48,6 +48,14 @@ namespace kolsky::dem
     std::vector<ContactClassParameters> transgranular{ContactClassParameters{}};
     /// Weight of the bending moment in the bond's normal stress (SPEC 2.3).
     double beta = 1.0;
+    /// Whether the linear part of a bonded contact slides at mu |F_n| under
+    /// its intact bond, as in PFC's linear parallel bond. The paper (eq. 9)
+    /// and SPEC 2.3 make mu the residual friction of the unbonded contact:
+    /// a bonded contact is elastic in shear until its bond breaks. The slip
+    /// under the bond softens the granite's shear stiffness: with 30 GPa
+    /// grain boundaries its Poisson's ratio in uniaxial compression goes
+    /// from 0.22 to 0.42 and its modulus from 61 to 42 GPa.
+    bool bonded_contacts_slide = false;
 
     /// Table 3 of the paper: quartz, alkali feldspar, biotite, others (mineral
     /// ids 0..3). The IG strengths have no spread in the table.

@@ -52,6 +52,56 @@ TEST(CrackPattern, UniformCracksShowNoPreference)
               4 * std::sqrt(p.axial_band_area_share * (1 - p.axial_band_area_share) / outside));
   EXPECT_GT(p.axial_band_area_share, 0.2);
   EXPECT_LT(p.axial_band_area_share, 0.35);
+  // The cracks' principal axes are the region's: |x| < 0.8 R of the disc,
+  // across the loading axis, to sampling noise.
+  EXPECT_NEAR(p.axis_angle, 90.0, 3.0);
+  EXPECT_NEAR(p.axis_elongation, p.uniform_axis_elongation, 0.01);
+}
+
+TEST(CrackPattern, UniformAxesMatchTheClosedForms)
+{
+  // Second moments of |x| < a = R sin(t) of a disc: I_xx = R^4 / 4 (2 t -
+  // sin(4 t) / 2), I_yy = 4 R^4 / 3 (3 t / 8 + sin(2 t) / 4 + sin(4 t) / 32).
+  const double R = 0.02;
+  for (double a : {0.2 * R, 0.74 * R, 0.95 * R})
+    {
+      const double t = std::asin(a / R);
+      const double ixx = std::pow(R, 4) / 4 * (2 * t - std::sin(4 * t) / 2);
+      const double iyy = 4 * std::pow(R, 4) / 3 * (3 * t / 8 + std::sin(2 * t) / 4 + std::sin(4 * t) / 32);
+      const auto p = measure_splitting({{0, 0, 0, false}}, SplittingGeometry{R, R, R - a, 0.1 * R});
+      EXPECT_EQ(p.uniform_axis_angle, 90.0);
+      EXPECT_NEAR(p.uniform_axis_elongation, std::sqrt(iyy / ixx), 1e-6);
+    }
+  // The whole disc has no direction (the midpoint rule loses a little at
+  // the rim, where the chord's slope is infinite).
+  const auto whole = measure_splitting({{0, 0, 0, false}}, SplittingGeometry{R, R, 0, 0.1 * R});
+  EXPECT_NEAR(whole.uniform_axis_elongation, 1.0, 1e-5);
+}
+
+TEST(CrackPattern, PrincipalAxisOfALineOfCracks)
+{
+  // Points spread uniformly along a segment of length L at 25 degrees, with a
+  // uniform scatter of width w across it: the variances are L^2/12 and
+  // w^2/12, so the elongation is L / w.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  const double L = 0.01, w = 0.002, c = std::cos(25 * M_PI / 180), s = std::sin(25 * M_PI / 180);
+  std::vector<double> x, y;
+  for (int k = 0; k < 100000; ++k)
+    {
+      const double along = L * u(rng), across = w * u(rng);
+      x.push_back(0.003 + along * c - across * s);
+      y.push_back(-0.001 + along * s + across * c);
+    }
+  const auto [angle, elongation] = principal_axis(x, y);
+  EXPECT_NEAR(angle, 25.0, 0.3);
+  EXPECT_NEAR(elongation, L / w, 0.05);
+  // The mirror image lies at the same angle from the axis.
+  for (double &v : y)
+    v = -v;
+  EXPECT_NEAR(principal_axis(x, y).first, 25.0, 0.3);
+  EXPECT_TRUE(std::isnan(principal_axis({0, 1}, {0, 1}).first));
+  EXPECT_TRUE(std::isinf(principal_axis({0, 1, 2}, {0, 2, 4}).second));
 }
 
 TEST(CrackPattern, InitiationSkipsContactZonesAndShear)

@@ -99,6 +99,54 @@ TEST(DemModel, TwoParticleNormalAndShearPeriods)
     }
 }
 
+TEST(DemModel, BondedContactIsElasticInShearUnlessBondedContactsSlide)
+{
+  // Two overlapping bonded disks, one held, the other moved sideways by five
+  // times the linear part's slip distance mu F_n / k_s. The paper's eq. 9
+  // (the default) keeps the linear part elastic under the intact bond: its
+  // shear force is k_s u_s and nothing slips. PFC's linear parallel bond caps
+  // it at mu F_n and counts the slip work.
+  const double R = 1e-4, t = 1e-3, E = 50e9, ratio = 2.0, mu = 0.1, overlap = 1e-3 * R;
+  const double kn = pfc_normal_stiffness(E, R, R, t), ks = kn / ratio;
+  const double slip_distance = mu * kn * overlap / ks, us = 5 * slip_distance;
+  for (const bool slide : {false, true})
+    {
+      ContactParameters cp                       = bond_only(E, ratio);
+      cp.transgranular[0].linear_modulus         = E;
+      cp.transgranular[0].linear_stiffness_ratio = ratio;
+      cp.transgranular[0].friction               = mu;
+      cp.intergranular                           = cp.transgranular[0];
+      cp.bonded_contacts_slide                   = slide;
+      ModelOptions o;
+      o.thickness = t;
+      Model m(o, cp);
+      m.add_particle(0, 0, R, 2650);
+      m.add_particle(2 * R - overlap, 0, R, 2650);
+      ASSERT_EQ(m.bond_touching_pairs(1e-9, 1), 1u);
+      const double v = 1e-3;
+      m.fix_particle(0, fix_all, 0, 0, 0);
+      m.fix_particle(1, fix_all, 0, v, 0);
+      // both disks move as prescribed, so no free mass limits the step; the
+      // free pair's limit keeps it in the range the kernel sees in use
+      const double dt = 0.2 * std::sqrt(m.particles().mass[1] / kn);
+      const int steps = int(std::ceil(us / (v * dt)));
+      m.compute_forces();
+      for (int s = 0; s < steps; ++s)
+        m.step(dt);
+      const double moved = v * dt * steps, fs = std::fabs(m.contacts().fs_linear[0]);
+      if (slide)
+        {
+          EXPECT_NEAR(fs, mu * kn * overlap, 1e-2 * mu * kn * overlap);
+          EXPECT_GT(m.energies().slip_work, 0.0);
+        }
+      else
+        {
+          EXPECT_NEAR(fs, ks * moved, 1e-2 * ks * moved);
+          EXPECT_EQ(m.energies().slip_work, 0.0);
+        }
+    }
+}
+
 namespace
 {
   // Speed of a smooth velocity pulse between two stations of a bonded chain
