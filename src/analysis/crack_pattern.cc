@@ -33,6 +33,16 @@ namespace kolsky::analysis
       return {angle, minor > 0 ? std::sqrt(major / minor) : INFINITY};
     }
 
+    /// {I_xx, I_yy} of the part |x| < a of a disc of radius R about its
+    /// centre: with x = R sin(t), I_xx = R^4 / 4 (2 t - sin(4 t) / 2) and
+    /// I_yy = 4 R^4 / 3 (3 t / 8 + sin(2 t) / 4 + sin(4 t) / 32), t = asin(a / R).
+    std::pair<double, double> strip_second_moments(double radius, double half_length)
+    {
+      const double t = std::asin(std::min(1.0, half_length / radius)), r4 = std::pow(radius, 4);
+      return {r4 / 4 * (2 * t - std::sin(4 * t) / 2),
+              4 * r4 / 3 * (3 * t / 8 + std::sin(2 * t) / 4 + std::sin(4 * t) / 32)};
+    }
+
     /// The upper median (the middle one of an odd count); reorders `values`.
     double upper_median(std::vector<double> &values)
     {
@@ -86,7 +96,7 @@ namespace kolsky::analysis
                                   "and a positive band half-width");
     SplittingPattern p;
     const double inner = g.face_x - g.contact_depth; // |x| < inner is outside the contact zones
-    std::vector<double> outside_time, outside_abs_x, outside_x, outside_y;
+    std::vector<double> outside_time, outside_x, outside_y;
     const CrackPoint *first = nullptr;
     std::size_t in_band = 0;
     for (const CrackPoint &c : cracks)
@@ -100,7 +110,6 @@ namespace kolsky::analysis
         if (!in_zone)
           {
             outside_time.push_back(c.time);
-            outside_abs_x.push_back(std::abs(c.x));
             outside_x.push_back(c.x);
             outside_y.push_back(c.y);
             in_band += std::abs(c.y) < g.band_half_width;
@@ -110,22 +119,8 @@ namespace kolsky::analysis
       }
     p.axial_band_area_share = disc_strip_area(g.radius, g.band_half_width, inner) /
                               disc_strip_area(g.radius, g.radius, inner);
-    {
-      // Second moments of the region |x| < inner of the disc about its
-      // centre, by the midpoint rule across x: a chord of half-length
-      // h = sqrt(R^2 - x^2) holds 2 h x^2 dx and (2/3) h^3 dx.
-      const int n = 4000;
-      const double dx = 2 * inner / n;
-      double ixx = 0, iyy = 0;
-      for (int k = 0; k < n; ++k)
-        {
-          const double x = -inner + (k + 0.5) * dx;
-          const double h = std::sqrt(std::max(0.0, g.radius * g.radius - x * x));
-          ixx += 2 * h * x * x * dx;
-          iyy += 2.0 / 3.0 * h * h * h * dx;
-        }
-      std::tie(p.uniform_axis_angle, p.uniform_axis_elongation) = principal_axis_of_moments(ixx, iyy, 0.0);
-    }
+    const auto [ixx, iyy] = strip_second_moments(g.radius, inner);
+    std::tie(p.uniform_axis_angle, p.uniform_axis_elongation) = principal_axis_of_moments(ixx, iyy, 0.0);
     if (!first)
       return p;
     p.axial_band_tension_share = double(in_band) / double(outside_time.size());
@@ -133,6 +128,8 @@ namespace kolsky::analysis
     p.initiation_time = first->time;
     p.initiation_x = first->x;
     p.initiation_y = first->y;
+    std::vector<double> outside_abs_x(outside_x.size());
+    std::transform(outside_x.begin(), outside_x.end(), outside_abs_x.begin(), [](double x) { return std::abs(x); });
     std::tie(p.early_median_abs_x, p.early_count) = median_of_earliest(outside_time, outside_abs_x);
     std::tie(p.axis_angle, p.axis_elongation) = principal_axis(outside_x, outside_y);
     return p;

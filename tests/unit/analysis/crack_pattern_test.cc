@@ -58,22 +58,31 @@ TEST(CrackPattern, UniformCracksShowNoPreference)
   EXPECT_NEAR(p.axis_elongation, p.uniform_axis_elongation, 0.01);
 }
 
-TEST(CrackPattern, UniformAxesMatchTheClosedForms)
+TEST(CrackPattern, UniformAxesMatchTheRegionsSecondMoments)
 {
-  // Second moments of |x| < a = R sin(t) of a disc: I_xx = R^4 / 4 (2 t -
-  // sin(4 t) / 2), I_yy = 4 R^4 / 3 (3 t / 8 + sin(2 t) / 4 + sin(4 t) / 32).
+  // Second moments of |x| < a of a disc, integrated here by the midpoint
+  // rule across x (a chord of half-length h = sqrt(R^2 - x^2) holds 2 h x^2 dx
+  // and (2/3) h^3 dx), against the code's closed form.
   const double R = 0.02;
+  const auto moments = [R](double a) {
+    const int n = 20000;
+    const double dx = 2 * a / n;
+    double ixx = 0, iyy = 0;
+    for (int k = 0; k < n; ++k)
+      {
+        const double x = -a + (k + 0.5) * dx, h = std::sqrt(std::max(0.0, R * R - x * x));
+        ixx += 2 * h * x * x * dx;
+        iyy += 2.0 / 3.0 * h * h * h * dx;
+      }
+    return std::sqrt(iyy / ixx);
+  };
   for (double a : {0.2 * R, 0.74 * R, 0.95 * R})
     {
-      const double t = std::asin(a / R);
-      const double ixx = std::pow(R, 4) / 4 * (2 * t - std::sin(4 * t) / 2);
-      const double iyy = 4 * std::pow(R, 4) / 3 * (3 * t / 8 + std::sin(2 * t) / 4 + std::sin(4 * t) / 32);
       const auto p = measure_splitting({{0, 0, 0, false}}, SplittingGeometry{R, R, R - a, 0.1 * R});
       EXPECT_EQ(p.uniform_axis_angle, 90.0);
-      EXPECT_NEAR(p.uniform_axis_elongation, std::sqrt(iyy / ixx), 1e-6);
+      EXPECT_NEAR(p.uniform_axis_elongation, moments(a), 1e-6);
     }
-  // The whole disc has no direction (the midpoint rule loses a little at
-  // the rim, where the chord's slope is infinite).
+  // The whole disc has no direction.
   const auto whole = measure_splitting({{0, 0, 0, false}}, SplittingGeometry{R, R, 0, 0.1 * R});
   EXPECT_NEAR(whole.uniform_axis_elongation, 1.0, 1e-5);
 }
