@@ -65,6 +65,20 @@ namespace kolsky::analysis
     return {time[best_first], time[best_first + best_length - 1]};
   }
 
+  std::pair<double, double> window_around(const std::vector<double> &time, const std::vector<double> &values,
+                                          const std::vector<bool> &mask, double limit, std::size_t index)
+  {
+    const auto inside = [&](std::size_t i) { return mask[i] && std::abs(values[i]) <= limit; };
+    if (index >= values.size() || !inside(index))
+      return {std::nan(""), std::nan("")};
+    std::size_t first = index, last = index;
+    while (first > 0 && inside(first - 1))
+      --first;
+    while (last + 1 < values.size() && inside(last + 1))
+      ++last;
+    return {time[first], time[last]};
+  }
+
   namespace
   {
     /// Linear interpolation of a uniformly sampled signal at time t; 0 outside.
@@ -173,6 +187,7 @@ namespace kolsky::analysis
     r.stress_rate_fit = fit_line(r.time, r.tensile_stress, i10, i90 + 1).slope;
     r.stress_rate_secant = r.time_of_peak > 0 ? *peak / r.time_of_peak : std::nan("");
     r.strain_rate = r.stress_rate_fit / setup.static_modulus;
+    r.strain_rate_secant = r.stress_rate_secant / setup.static_modulus;
     // A maximum in the last 2 % of the record is where the record stops, not
     // where the specimen failed: the strength is then only a lower bound.
     if (ip + 1 >= r.time.size() || r.time[ip] >= 0.98 * r.time.back())
@@ -190,8 +205,11 @@ namespace kolsky::analysis
     std::vector<bool> mask(r.time.size());
     for (std::size_t i = 0; i < mask.size(); ++i)
       mask[i] = 0.5 * (r.force_incident_face[i] + r.force_transmitted_face[i]) > loaded;
-    std::tie(r.eta_window_start, r.eta_window_end) = longest_window(r.time, r.eta, mask, setup.equilibrium_tolerance);
-    std::tie(r.xi_window_start, r.xi_window_end) = longest_window(r.time, r.xi, mask, setup.equilibrium_tolerance);
+    const double tol = setup.equilibrium_tolerance;
+    std::tie(r.eta_window_start, r.eta_window_end) = window_around(r.time, r.eta, mask, tol, ip);
+    std::tie(r.xi_window_start, r.xi_window_end) = window_around(r.time, r.xi, mask, tol, ip);
+    std::tie(r.eta_longest_start, r.eta_longest_end) = longest_window(r.time, r.eta, mask, tol);
+    std::tie(r.xi_longest_start, r.xi_longest_end) = longest_window(r.time, r.xi, mask, tol);
     return r;
   }
 

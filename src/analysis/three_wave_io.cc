@@ -111,13 +111,16 @@ namespace kolsky::analysis
     summary.set("dynamic_tensile_strength_Pa", r.dynamic_tensile_strength);
     summary.set("time_of_peak_s", r.time_of_peak);
     summary.set("stress_rate_Pa_per_s", r.stress_rate_fit);
-    summary.set("three_wave.stress_rate_secant_Pa_per_s", r.stress_rate_secant);
     summary.set("strain_rate_per_s", r.strain_rate);
+    summary.set("stress_rate_secant_Pa_per_s", r.stress_rate_secant);
+    summary.set("strain_rate_secant_per_s", r.strain_rate_secant);
     summary.set("equilibrium_window_s", std::vector<double>{r.eta_window_start, r.eta_window_end});
     summary.set("equilibrium_window_xi_s", std::vector<double>{r.xi_window_start, r.xi_window_end});
     summary.set("three_wave.equilibrium_window_length_s", r.eta_window_end - r.eta_window_start);
-    summary.set("three_wave.equilibrium_window_contains_peak",
-                r.time_of_peak >= r.eta_window_start && r.time_of_peak <= r.eta_window_end);
+    summary.set("three_wave.peak_in_equilibrium", std::isfinite(r.eta_window_start));
+    summary.set("three_wave.peak_in_equilibrium_xi", std::isfinite(r.xi_window_start));
+    summary.set("three_wave.longest_equilibrium_window_s", std::vector<double>{r.eta_longest_start, r.eta_longest_end});
+    summary.set("three_wave.longest_equilibrium_window_xi_s", std::vector<double>{r.xi_longest_start, r.xi_longest_end});
     summary.set("three_wave.incident_front_at_gauge_A_s", r.gauge_a_front_time);
     // How much of the incident pulse comes back and goes on: energy ratios
     // of the waves (sum of squared strain times impedance).

@@ -153,7 +153,9 @@ namespace kolsky::scenes
         context.summary.set("record.sample_interval_s", dt * time_scale_);
         std::cout << "peak tensile stress " << result.dynamic_tensile_strength / 1e6 << " MPa at "
                   << result.time_of_peak * 1e6 << " us; stress rate " << result.stress_rate_fit / 1e9
-                  << " GPa/s; strain rate " << result.strain_rate << " /s" << std::endl;
+                  << " GPa/s and strain rate " << result.strain_rate << " /s by the 10-90 % fit, "
+                  << result.stress_rate_secant / 1e9 << " GPa/s and " << result.strain_rate_secant
+                  << " /s as peak over time of peak" << std::endl;
         if (!result.warning.empty())
           std::cout << "warning: " << result.warning << std::endl;
       }

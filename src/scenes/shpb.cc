@@ -777,8 +777,11 @@ namespace kolsky::scenes
       // ---- beside the paper's Test 1 (SPEC 5) -------------------------------
       S.set("paper_test1.dynamic_tensile_strength_Pa", 29.5e6);
       S.set("paper_test1.time_of_peak_s", 78e-6);
-      S.set("paper_test1.stress_rate_Pa_per_s", 378e9);
-      S.set("paper_test1.strain_rate_per_s", 9.0);
+      // The paper's rates are its eqs. 4-5, peak over time of peak: 29.5 MPa /
+      // 78 us = 378 GPa/s, / 42.3 GPa = 9.0 /s. They compare with the secant
+      // keys, not with the 10-90 % fit.
+      S.set("paper_test1.stress_rate_secant_Pa_per_s", 378e9);
+      S.set("paper_test1.strain_rate_secant_per_s", 9.0);
       S.set("paper_test1.equilibrium_window_xi_s", std::vector<double>{50e-6, 106e-6});
       S.set("paper_test1.crack_velocity_m_per_s", 1136.0);
       S.set("paper_test1.particles", 68693);
@@ -790,9 +793,17 @@ namespace kolsky::scenes
       S.set("wall_time_s.coupling", coupling_seconds);
       S.set("wall_time_s.output_and_analysis", output_seconds);
       std::cout << "shpb: peak tensile stress " << waves.dynamic_tensile_strength / 1e6 << " MPa at "
-                << waves.time_of_peak * 1e6 << " us (paper 29.5 MPa at 78 us); stress rate "
-                << waves.stress_rate_fit / 1e9 << " GPa/s (378); strain rate " << waves.strain_rate << " /s (9.0)"
-                << std::endl;
+                << waves.time_of_peak * 1e6 << " us (paper 29.5 MPa at 78 us); as peak over time of peak (the "
+                << "paper's eqs. 4-5) stress rate " << waves.stress_rate_secant / 1e9 << " GPa/s (378), strain rate "
+                << waves.strain_rate_secant << " /s (9.0); by the 10-90 % fit " << waves.stress_rate_fit / 1e9
+                << " GPa/s, " << waves.strain_rate << " /s" << std::endl;
+      if (std::isfinite(waves.xi_window_start))
+        std::cout << "shpb: at the peak the faces agree: |xi| <= " << 100 * setup_.equilibrium_tolerance << " % over "
+                  << waves.xi_window_start * 1e6 << "-" << waves.xi_window_end * 1e6 << " us (paper 50-106 us)"
+                  << std::endl;
+      else
+        std::cout << "shpb: at the peak the faces disagree (|xi| above " << 100 * setup_.equilibrium_tolerance
+                  << " %): the strength was not measured in equilibrium" << std::endl;
       if (!waves.warning.empty())
         std::cout << "shpb: warning: " << waves.warning << std::endl;
       if (waves.waves_overlap && std::isfinite(interface_peak))

@@ -64,10 +64,21 @@ namespace kolsky::analysis
     double dynamic_tensile_strength = 0; // Pa, peak of sigma
     double time_of_peak = 0;         // s
     double stress_rate_fit = 0;      // Pa/s, linear fit of sigma between 10 % and 90 % of the peak
-    double stress_rate_secant = 0;   // Pa/s, peak / time_of_peak
+    /// Pa/s, peak / time_of_peak: the paper's loading rate (its eq. 4), which
+    /// depends on where time 0 is and so on the pulse's toe; the fit does not.
+    double stress_rate_secant = 0;
     double strain_rate = 0;          // 1/s, stress_rate_fit / E_s
-    double eta_window_start = 0, eta_window_end = 0; // s, longest run with |eta| <= tolerance
-    double xi_window_start = 0, xi_window_end = 0;   // s, longest run with |xi| <= tolerance
+    double strain_rate_secant = 0;   // 1/s, stress_rate_secant / E_s (the paper's eq. 5)
+    /// The equilibrium windows that hold the peak: the run of samples around
+    /// it with |eta| (|xi|) within the tolerance, as the paper reads its
+    /// 50-106 us off the stress curve. Both ends NaN when the faces disagree
+    /// at the peak, so that the strength was not measured in equilibrium.
+    double eta_window_start = 0, eta_window_end = 0; // s
+    double xi_window_start = 0, xi_window_end = 0;   // s
+    /// The longest runs anywhere while the disc is loaded (they can lie after
+    /// the failure, in the unloading).
+    double eta_longest_start = 0, eta_longest_end = 0; // s
+    double xi_longest_start = 0, xi_longest_end = 0;   // s
     /// Non-empty when the incident and reflected waves overlap at gauge A (the
     /// separation by windows is then only approximate) or the stress still
     /// rises at the end of the record.
@@ -93,6 +104,11 @@ namespace kolsky::analysis
   /// mask is true; returns [start, end] times, both equal to NaN when none.
   std::pair<double, double> longest_window(const std::vector<double> &time, const std::vector<double> &values,
                                            const std::vector<bool> &mask, double limit);
+
+  /// The contiguous run of samples around index where |values| <= limit and
+  /// mask is true; [start, end] times, both NaN when index itself is outside.
+  std::pair<double, double> window_around(const std::vector<double> &time, const std::vector<double> &values,
+                                          const std::vector<bool> &mask, double limit, std::size_t index);
 
   /// The first time a sampled signal exceeds level, linear between the two
   /// samples either side of the crossing (a sample time alone would quantise

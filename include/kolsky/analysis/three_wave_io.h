@@ -18,9 +18,11 @@ namespace kolsky::analysis
   };
 
   /// Writes the series /series/three_wave and the summary keys
-  /// (dynamic_tensile_strength_Pa, time_of_peak_s, stress_rate_Pa_per_s,
-  /// stress_rate_secant_Pa_per_s, strain_rate_per_s, equilibrium_window_s,
-  /// equilibrium_window_xi_s, ...). Times in the series and the summary are
+  /// (dynamic_tensile_strength_Pa, time_of_peak_s, stress_rate_Pa_per_s and
+  /// strain_rate_per_s from the 10-90 % fit, stress_rate_secant_Pa_per_s and
+  /// strain_rate_secant_per_s as the paper's eqs. 4-5 define them,
+  /// equilibrium_window_s and equilibrium_window_xi_s around the peak, null
+  /// when the faces disagree there, the longest windows under three_wave, ...). Times in the series and the summary are
   /// counted from the incident front's arrival at the specimen face.
   void write_three_wave(const ThreeWaveResult &result, io::ResultsFile &results, io::Summary &summary);
 

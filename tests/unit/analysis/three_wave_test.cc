@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 using namespace kolsky::analysis;
 
@@ -151,4 +152,51 @@ TEST(ThreeWave, FirstCrossingInterpolatesBetweenSamples)
   EXPECT_DOUBLE_EQ(first_crossing(t, s, 3.0), 1.5);
   EXPECT_DOUBLE_EQ(first_crossing(t, s, -1.0), 0.0); // above the level from the start
   EXPECT_TRUE(std::isnan(first_crossing(t, s, 6.0))); // reaches it, never exceeds it
+}
+
+TEST(ThreeWave, EquilibriumWindowsAroundThePeakAndLongest)
+{
+  // |eta| within 0.05 over samples 2-4 (around a peak at 3) and 7-11 (longer,
+  // after it); sample 9 is masked out as unloaded only in the second case.
+  const std::vector<double> time{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  const std::vector<double> eta{0.5, 0.2, 0.04, -0.01, 0.05, 0.3, 0.2, 0.0, 0.01, -0.02, 0.03, -0.05, 0.4};
+  const std::vector<bool> loaded(time.size(), true);
+  const auto around = window_around(time, eta, loaded, 0.05, 3);
+  EXPECT_EQ(around.first, 2);
+  EXPECT_EQ(around.second, 4);
+  const auto longest = longest_window(time, eta, loaded, 0.05);
+  EXPECT_EQ(longest.first, 7);
+  EXPECT_EQ(longest.second, 11);
+  EXPECT_TRUE(std::isnan(window_around(time, eta, loaded, 0.05, 5).first)); // out of equilibrium there
+  std::vector<bool> gap = loaded;
+  gap[9] = false;
+  const auto split = window_around(time, eta, gap, 0.05, 10);
+  EXPECT_EQ(split.first, 10);
+  EXPECT_EQ(split.second, 11);
+  EXPECT_EQ(longest_window(time, eta, gap, 0.05).first, 2); // 2-4 is now the longest
+}
+
+TEST(ThreeWave, ThePeakWindowIsNullWhenTheFacesDisagreeOnlyAroundThePeak)
+{
+  // Equilibrium everywhere except over the middle of the pulse, where P1 is
+  // 1.5 P2 (eta = 0.4, xi = 0.1): the longest window exists, the peak's not.
+  Synthetic s;
+  s.build();
+  auto record = s.record;
+  const double c = s.setup.incident_bar.wave_speed();
+  const double ta = s.setup.gauge_a_to_specimen / c;
+  const double peak_tau = s.delay + s.T / 2;
+  for (std::size_t i = 0; i < record.time.size(); ++i)
+    {
+      const double tau = record.time[i] - s.t_start - 2 * ta; // face time of the reflected sample
+      if (std::abs(tau - peak_tau) < 10e-6)
+        record.incident[i] += 0.5 * s.transmission * s.amplitude;
+    }
+  const auto r = analyse_three_waves(record, s.setup);
+  EXPECT_TRUE(std::isnan(r.eta_window_start));
+  EXPECT_TRUE(std::isnan(r.xi_window_start));
+  EXPECT_TRUE(std::isfinite(r.eta_longest_start));
+  // Outside the disturbed stretch, and long.
+  EXPECT_TRUE(r.eta_longest_end < peak_tau - 10e-6 || r.eta_longest_start > peak_tau + 10e-6);
+  EXPECT_GT(r.eta_longest_end - r.eta_longest_start, 20e-6);
 }
