@@ -31,8 +31,10 @@ CASES = {
     'main': ('the main job: Table 3 with bonded contacts elastic in shear (eq. 9), IG moduli (9 GPa), tensile '
              'strengths (x 0.93) and cohesions (x 0.75) calibrated to the granite\'s E = 42.3 GPa, nu = 0.21, '
              'static Brazilian strength 13.3 MPa and UCS 129.6 MPa, the paper\'s force-only bond stresses '
-             '(Beta = 0), a flattened disc (2 alpha = 20 deg) packed from near its rim, smooth ramp of 130 MPa '
-             'rising in 70 us', []),
+             '(Beta = 0), a flattened disc (2 alpha = 20 deg) packed from near its rim, smooth ramp of 215 MPa '
+             'rising in 40 us (the paper\'s 9 /s by its eqs. 4-5)', []),
+    'main-rise70': ('the pulse of stop 15: a smooth ramp of 130 MPa rising in 70 us (the paper\'s 78 us to the peak, '
+                    'but 5.6 /s by eqs. 4-5)', ['Pulse/Amplitude=130e6', 'Pulse/Rise=70e-6']),
     'main-seed2': ('the main job with packing, grains and strengths drawn from seed 2', ['Specimen/Seed=2']),
     'main-centre-start': ('the packing\'s front started at the centre (the default, and earlier main jobs): a '
                           'stiffer, ordered core', ['Specimen/Front origin=0, 0']),
@@ -56,7 +58,10 @@ CASES = {
                PLAIN + RAMP_150),
 }
 
-PAPER = {'particles': 68693, 'grains': 2052, 'peak_MPa': 29.5, 'time_of_peak_us': 78, 'stress_rate_GPa_s': 378, 'strain_rate_s': 9.0,
+# The paper's rates are its eqs. 4-5, peak over time of peak (29.5 MPa / 78 us),
+# so they sit in the secant rows, not in the 10-90 % fit's.
+PAPER = {'particles': 68693, 'grains': 2052, 'peak_MPa': 29.5, 'time_of_peak_us': 78,
+         'stress_rate_secant_GPa_s': 378, 'strain_rate_secant_s': 9.0,
          'xi_window_us': '50-106', 'sg1_rupture_us': 80, 'sg2_rupture_us': 91, 'sg3_rupture_us': 91,
          'crack_velocity_m_s': 1136, 'ig_tension_share': '0.72 static, 0.51 at 12.5 /s',
          'tg_tension_share': '0.25 static, 0.46 at 12.5 /s',
@@ -64,7 +69,8 @@ PAPER = {'particles': 68693, 'grains': 2052, 'peak_MPa': 29.5, 'time_of_peak_us'
 
 
 def xi_window(window):
-    """The |xi| <= 5 % window in us, or 'none' when the faces never agreed."""
+    """A |xi| <= 5 % window in us, or 'none' when there is none (around the
+    peak: the faces disagreed there)."""
     if not window or None in window:
         return 'none'
     return '%.0f-%.0f' % tuple(x * 1e6 for x in window)
@@ -106,7 +112,10 @@ def collect(folder, name, what):
         'time_of_peak_us': s['time_of_peak_s'] * 1e6,
         'stress_rate_GPa_s': s['stress_rate_Pa_per_s'] / 1e9,
         'strain_rate_s': s['strain_rate_per_s'],
+        'stress_rate_secant_GPa_s': s['stress_rate_secant_Pa_per_s'] / 1e9,
+        'strain_rate_secant_s': s['strain_rate_secant_per_s'],
         'xi_window_us': xi_window(s.get('equilibrium_window_xi_s')),
+        'xi_longest_us': xi_window(s.get('three_wave', {}).get('longest_equilibrium_window_xi_s')),
         'crack_velocity_m_s': s.get('crack_velocity_m_per_s', float('nan')),
         'crack_velocity_sg3_m_s': s.get('crack_velocity_sg1_sg3_m_per_s', float('nan')),
         'crack_velocity_cracks_m_s': s.get('crack_velocity_from_first_cracks_m_per_s', float('nan')),
@@ -134,8 +143,12 @@ def collect(folder, name, what):
 
 
 COLUMNS = [('particles', 'particles', '%d'), ('grains', 'grains', '%d'), ('peak_MPa', 'peak sigma [MPa]', '%.2f'), ('time_of_peak_us', 'time of peak [us]', '%.1f'),
-           ('stress_rate_GPa_s', 'stress rate [GPa/s]', '%.1f'), ('strain_rate_s', 'strain rate [1/s]', '%.2f'),
-           ('xi_window_us', 'window of xi within 5 % [us]', '%s'),
+           ('stress_rate_secant_GPa_s', 'stress rate, peak / time of peak (eq. 4) [GPa/s]', '%.1f'),
+           ('strain_rate_secant_s', 'strain rate, the same / E_s (eq. 5) [1/s]', '%.2f'),
+           ('stress_rate_GPa_s', 'stress rate, 10-90 % fit [GPa/s]', '%.1f'),
+           ('strain_rate_s', 'strain rate, 10-90 % fit / E_s [1/s]', '%.2f'),
+           ('xi_window_us', 'window of xi within 5 % around the peak [us]', '%s'),
+           ('xi_longest_us', 'longest window of xi within 5 % [us]', '%s'),
            ('sg1_rupture_us', 'SG1 (centre) ruptures at [us]', '%.1f'), ('sg2_rupture_us', 'SG2 (x = +12.5 mm) ruptures at [us]', '%.1f'),
            ('sg3_rupture_us', 'SG3 (x = -12.5 mm) ruptures at [us]', '%.1f'),
            ('crack_velocity_m_s', 'crack velocity SG1-SG2 [m/s]', '%.0f'), ('crack_velocity_sg3_m_s', 'crack velocity SG1-SG3 [m/s]', '%.0f'),
