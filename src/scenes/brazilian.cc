@@ -276,7 +276,7 @@ namespace kolsky::scenes
           columns.push_back({"SG" + std::to_string(g + 1) + "_eps_xx", "1"});
           columns.push_back({"SG" + std::to_string(g + 1) + "_eps_yy", "1"});
         }
-      auto &series = ctx.results.create_series("brazilian", columns);
+      auto &series = ctx.results.create_series(scene, columns);
 
       // Samples kept for the analysis after the run.
       std::vector<double> time, force_left, force_right, kinetic_share;
