@@ -22,8 +22,9 @@ namespace kolsky::analysis
   /// strain_rate_per_s from the 10-90 % fit, stress_rate_secant_Pa_per_s and
   /// strain_rate_secant_per_s as the paper's eqs. 4-5 define them,
   /// equilibrium_window_s and equilibrium_window_xi_s around the peak, null
-  /// when the faces disagree there, the longest windows under three_wave, ...). Times in the series and the summary are
-  /// counted from the incident front's arrival at the specimen face.
+  /// when the faces disagree there, the longest windows under three_wave,
+  /// ...). Times in the series and the summary are counted from the incident
+  /// front's arrival at the specimen face.
   void write_three_wave(const ThreeWaveResult &result, io::ResultsFile &results, io::Summary &summary);
 
   /// The subsection "Specimen gauge rupture", shared by the SHPB scene and
