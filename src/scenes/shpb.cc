@@ -34,6 +34,19 @@ namespace kolsky::scenes
     using dealii::Patterns::Selection;
     using clock_type = std::chrono::steady_clock;
 
+    /// The paper's simulated Test 1 (SPEC 5), for the summary and the console.
+    /// Its rates are its eqs. 4-5, peak over time of peak: 29.5 MPa / 78 us =
+    /// 378 GPa/s, / 42.3 GPa = 9.0 /s, so they compare with the secant rates,
+    /// not with the 10-90 % fit.
+    namespace paper_test1
+    {
+      constexpr double strength = 29.5e6, time_of_peak = 78e-6;   // Pa, s
+      constexpr double stress_rate = 378e9, strain_rate = 9.0;    // Pa/s, 1/s
+      constexpr double xi_window_start = 50e-6, xi_window_end = 106e-6; // s
+      constexpr double crack_velocity = 1136.0;                   // m/s, SG1 -> SG2
+      constexpr int particles = 68693, grains = 2052;
+    } // namespace paper_test1
+
     double seconds_since(clock_type::time_point t0)
     {
       return std::chrono::duration<double>(clock_type::now() - t0).count();
@@ -775,17 +788,15 @@ namespace kolsky::scenes
       output_seconds += seconds_since(t0);
 
       // ---- beside the paper's Test 1 (SPEC 5) -------------------------------
-      S.set("paper_test1.dynamic_tensile_strength_Pa", 29.5e6);
-      S.set("paper_test1.time_of_peak_s", 78e-6);
-      // The paper's rates are its eqs. 4-5, peak over time of peak: 29.5 MPa /
-      // 78 us = 378 GPa/s, / 42.3 GPa = 9.0 /s. They compare with the secant
-      // keys, not with the 10-90 % fit.
-      S.set("paper_test1.stress_rate_secant_Pa_per_s", 378e9);
-      S.set("paper_test1.strain_rate_secant_per_s", 9.0);
-      S.set("paper_test1.equilibrium_window_xi_s", std::vector<double>{50e-6, 106e-6});
-      S.set("paper_test1.crack_velocity_m_per_s", 1136.0);
-      S.set("paper_test1.particles", 68693);
-      S.set("paper_test1.grains", 2052);
+      S.set("paper_test1.dynamic_tensile_strength_Pa", paper_test1::strength);
+      S.set("paper_test1.time_of_peak_s", paper_test1::time_of_peak);
+      S.set("paper_test1.stress_rate_secant_Pa_per_s", paper_test1::stress_rate);
+      S.set("paper_test1.strain_rate_secant_per_s", paper_test1::strain_rate);
+      S.set("paper_test1.equilibrium_window_xi_s",
+            std::vector<double>{paper_test1::xi_window_start, paper_test1::xi_window_end});
+      S.set("paper_test1.crack_velocity_m_per_s", paper_test1::crack_velocity);
+      S.set("paper_test1.particles", paper_test1::particles);
+      S.set("paper_test1.grains", paper_test1::grains);
       S.set("fields.particle_snapshots", std::size_t(snapshot));
       S.set("wall_time_s.specimen_build", build_seconds);
       S.set("wall_time_s.dem", dem_seconds);
@@ -793,13 +804,16 @@ namespace kolsky::scenes
       S.set("wall_time_s.coupling", coupling_seconds);
       S.set("wall_time_s.output_and_analysis", output_seconds);
       std::cout << "shpb: peak tensile stress " << waves.dynamic_tensile_strength / 1e6 << " MPa at "
-                << waves.time_of_peak * 1e6 << " us (paper 29.5 MPa at 78 us); as peak over time of peak (the "
-                << "paper's eqs. 4-5) stress rate " << waves.stress_rate_secant / 1e9 << " GPa/s (378), strain rate "
-                << waves.strain_rate_secant << " /s (9.0); by the 10-90 % fit " << waves.stress_rate_fit / 1e9
-                << " GPa/s, " << waves.strain_rate << " /s" << std::endl;
+                << waves.time_of_peak * 1e6 << " us (paper " << paper_test1::strength / 1e6 << " MPa at "
+                << paper_test1::time_of_peak * 1e6 << " us); as peak over time of peak (the paper's eqs. 4-5) "
+                << "stress rate " << waves.stress_rate_secant / 1e9 << " GPa/s (" << paper_test1::stress_rate / 1e9
+                << "), strain rate " << waves.strain_rate_secant << " /s (" << paper_test1::strain_rate
+                << "); by the 10-90 % fit " << waves.stress_rate_fit / 1e9 << " GPa/s, " << waves.strain_rate << " /s"
+                << std::endl;
       if (std::isfinite(waves.xi_window_start))
         std::cout << "shpb: at the peak the faces agree: |xi| <= " << 100 * setup_.equilibrium_tolerance << " % over "
-                  << waves.xi_window_start * 1e6 << "-" << waves.xi_window_end * 1e6 << " us (paper 50-106 us)"
+                  << waves.xi_window_start * 1e6 << "-" << waves.xi_window_end * 1e6 << " us (paper "
+                  << paper_test1::xi_window_start * 1e6 << "-" << paper_test1::xi_window_end * 1e6 << " us)"
                   << std::endl;
       else
         std::cout << "shpb: at the peak the faces disagree (|xi| above " << 100 * setup_.equilibrium_tolerance
