@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-# The paper's SHPB scene when it exists; until then the richest scene there is.
+# The paper's Test 1, or with KOLSKY_MAIN_JOB another file; a tree without it runs a bar scene.
 MAIN_JOB=${KOLSKY_MAIN_JOB:-}
 if [ -z "$MAIN_JOB" ]; then
   for candidate in params/shpb-granite-test1.prm params/bar-wave-axisymmetric.prm params/bar-wave-fem1d.prm; do

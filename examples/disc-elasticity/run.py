@@ -43,7 +43,7 @@ DISC_SETS = ['Pulse/Amplitude=40e6',
 def disc_loading(modulus):
     """A soft disc needs a slower ramp to reach equilibrium: a load crosses the
     0.2 GPa disc in about 60 us, so its ramp is 500 us long. The stiffer discs
-    take 200 us: over a 100 us ramp the plain disc's two faces carried forces
+    take 200 us: over a 100 us ramp the plain disc's two faces carry forces
     within 5 % of each other at only 4 samples, too few for a fit; over 200 us
     at 25 (IG moduli of 10 GPa)."""
     if modulus < 1e9:

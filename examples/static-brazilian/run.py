@@ -7,11 +7,12 @@ rigid platens under local damping) twice: with its calibrated bond strengths
 and with Table 3's strengths as printed. The DEM model is positively
 homogeneous in force: scaling every bond strength (tensile and cohesion,
 means and stds, IG and TG) by k scales every force of a quasi-static path by
-k (linear springs, Coulomb friction, local damping). So the calibration
-factor is k = 13.3 MPa / (the strength with Table 3's values), and the
-calibrated run checks it: it must give 13.3 MPa within the scatter the
-non-homogeneous parts (contacts that form during loading, the finite platen
-speed) leave. --velocities adds runs at other platen speeds: the strength
+k (linear springs, Coulomb friction, local damping). A Brazilian disc fails
+in tension, so scaling the tensile strengths alone does nearly the same: the
+file's tensile strengths are Table 3's times k = 13.3 MPa / (the strength with
+Table 3's values), and its cohesions are scaled for the UCS. The calibrated
+run checks it: it must give 13.3 MPa within the scatter the non-homogeneous
+parts (contacts that form during loading, the finite platen speed) leave. --velocities adds runs at other platen speeds: the strength
 must not depend on the speed when the loading is quasi-static.
 
 usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--velocities 0.05,0.25] [--threads N]

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The paper's Test 1, figure by figure: runs the main job
-(params/shpb-granite-test1.prm, Table 3 calibrated to the granite's E and
-static Brazilian strength, flattened disc) and variants that undo one choice
+(params/shpb-granite-test1.prm, Table 3 calibrated to the granite's E, nu,
+static Brazilian strength and UCS, flattened disc) and variants that undo one choice
 at a time, then sets every case beside the paper.
 
 usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--cases a,b,...] [--threads N]
@@ -22,7 +22,7 @@ from kolsky_examples import TABLE3_STRENGTHS, find_kolsky, pyplot, run_kolsky  #
 MAIN_JOB = os.path.join(HERE, '../../params/shpb-granite-test1.prm')
 
 # Table 3 as printed (the code's defaults): its IG moduli, which the main job
-# calibrates, and the old main job's pulse and plain disc.
+# calibrates, and for the `table3` case a plain disc and a slower pulse.
 TABLE3_IG_MODULI = ['Intergranular/Linear modulus=0.2e9', 'Intergranular/Bond modulus=0.2e9']
 PLAIN = ['Specimen source/Flattening angle=0']
 RAMP_150 = ['Pulse/Amplitude=150e6', 'Pulse/Rise=100e-6']
@@ -33,10 +33,10 @@ CASES = {
              'static Brazilian strength 13.3 MPa and UCS 129.6 MPa, the paper\'s force-only bond stresses '
              '(Beta = 0), a flattened disc (2 alpha = 20 deg) packed from near its rim, smooth ramp of 215 MPa '
              'rising in 40 us (the paper\'s 9 /s by its eqs. 4-5)', []),
-    'main-rise70': ('the pulse of stop 15: a smooth ramp of 130 MPa rising in 70 us (the paper\'s 78 us to the peak, '
+    'main-rise70': ('a slower pulse: a smooth ramp of 130 MPa rising in 70 us (the paper\'s 78 us to the peak, '
                     'but 5.6 /s by eqs. 4-5)', ['Pulse/Amplitude=130e6', 'Pulse/Rise=70e-6']),
     'main-seed2': ('the main job with packing, grains and strengths drawn from seed 2', ['Specimen/Seed=2']),
-    'main-centre-start': ('the packing\'s front started at the centre (the default, and earlier main jobs): a '
+    'main-centre-start': ('the packing\'s front started at the centre (the code\'s default): a '
                           'stiffer, ordered core', ['Specimen/Front origin=0, 0']),
     'main-flat40': ('a flattened disc with 2 alpha = 40 deg, where the elastic stretch across the axis peaks at '
                     'the centre (elastic_stretch.py)', ['Specimen source/Flattening angle=40']),
@@ -54,7 +54,7 @@ CASES = {
                               'cohesions / 0.75)',
                               TABLE3_STRENGTHS),
     'table3': ('Table 3 as printed (IG moduli 0.2 GPa, E = 2.9 GPa, and its strengths), the plain disc, 150 MPa '
-               'ramp rising in 100 us: the main job of earlier versions', TABLE3_IG_MODULI + TABLE3_STRENGTHS +
+               'ramp rising in 100 us', TABLE3_IG_MODULI + TABLE3_STRENGTHS +
                PLAIN + RAMP_150),
 }
 
