@@ -5,4 +5,6 @@ kolsky_add_module(NAME dem
 # correctly rounded either way). -fno-trapping-math lets the contact kernel's
 # selections be if-converted and vectorised (values are unchanged; only FP
 # exception flags, which nothing reads, may be raised differently).
-target_compile_options(kolsky_dem PRIVATE -fno-math-errno -fno-trapping-math)
+if(TARGET kolsky_dem)
+  target_compile_options(kolsky_dem PRIVATE -fno-math-errno -fno-trapping-math)
+endif()

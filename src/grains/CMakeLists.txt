@@ -1,4 +1,3 @@
 kolsky_add_module(NAME grains
   SOURCES packing.cc tessellation.cc image_grains.cc specimen_file.cc
-  DEPENDS kolsky_core Eigen3::Eigen ${OpenCV_LIBS} kolsky::hdf5)
-target_include_directories(kolsky_grains SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+  DEPENDS kolsky_core Eigen3::Eigen kolsky::opencv kolsky::hdf5)
