@@ -48,46 +48,17 @@ namespace kolsky::coupling
       return {{0.0, 1.0}};
     }
 
-    /// The face's FE shape functions at a lateral coordinate, as (face node,
-    /// weight) pairs: the face nodes are ordered by lateral coordinate, p + 1
-    /// Gauss-Lobatto nodes an element edge with shared end nodes, so the trace
-    /// of FE_Q on the face is the 1-D Lagrange basis on an edge's nodes.
-    std::vector<std::pair<unsigned, double>> face_shape_functions(const fem::Bar &bar, unsigned face, double lateral)
-    {
-      const unsigned n = bar.face_n_nodes(face);
-      if (n == 1)
-        return {{0u, 1.0}};
-      const unsigned p = bar.settings().degree;
-      const unsigned edges = (n - 1) / p;
-      unsigned e = 0;
-      while (e + 1 < edges && lateral > bar.face_node_lateral(face, (e + 1) * p))
-        ++e;
-      std::vector<std::pair<unsigned, double>> weights;
-      for (unsigned a = 0; a <= p; ++a)
-        {
-          const double xa = bar.face_node_lateral(face, e * p + a);
-          double w = 1.0;
-          for (unsigned b = 0; b <= p; ++b)
-            if (b != a)
-              {
-                const double xb = bar.face_node_lateral(face, e * p + b);
-                w *= (lateral - xb) / (xa - xb);
-              }
-          weights.emplace_back(e * p + a, w);
-        }
-      return weights;
-    }
-
     /// Displacement and velocity of the face where the load acts: the load
-    /// points' weighted sum of the FE interpolation. Moving the rigid wall
-    /// with exactly this motion makes the wall's work F du equal to the work
-    /// of the distributed nodal forces on the bar.
+    /// points' weighted sum of the face trace's interpolation. Moving the
+    /// rigid wall with exactly this motion makes the wall's work F du equal
+    /// to the work of the nodal forces add_face_force() spreads with the same
+    /// shape functions.
     std::pair<double, double> face_motion(const fem::Bar &bar, unsigned face,
                                           const std::vector<std::pair<double, double>> &points)
     {
       double u = 0, v = 0;
       for (const auto &[lateral, weight] : points)
-        for (const auto &[k, n] : face_shape_functions(bar, face, lateral))
+        for (const auto &[k, n] : bar.face_trace(face).shape_values(lateral))
           {
             u += weight * n * bar.face_node_displacement(face, k);
             v += weight * n * bar.face_node_velocity(face, k);
@@ -97,8 +68,8 @@ namespace kolsky::coupling
   } // namespace
 
   BarSpecimenCoupling::BarSpecimenCoupling(dem::Model &model, std::vector<FaceLink> links)
-    : model_(model), links_(std::move(links)), records_(links_.size()), points_(links_.size()),
-      last_u_(links_.size(), 0.0), last_dem_work_(links_.size(), 0.0)
+    : model_(model), links_(std::move(links)), bars_(distinct_bars(links_)), records_(links_.size()),
+      points_(links_.size()), last_u_(links_.size(), 0.0), last_dem_work_(links_.size(), 0.0)
   {
     for (const auto &l : links_)
       {
@@ -128,19 +99,27 @@ namespace kolsky::coupling
     return count * 2 * model_.thickness() * model_.wall_spec(link.wall).modulus;
   }
 
+  double BarSpecimenCoupling::smallest_face_mass(const FaceLink &link) const
+  {
+    double m = INFINITY;
+    for (unsigned k = 0; k < link.bar->face_n_nodes(link.face); ++k)
+      m = std::min(m, link.bar->face_node_mass(link.face, k));
+    return m;
+  }
+
+  double BarSpecimenCoupling::interface_time_step(const FaceLink &link) const
+  {
+    const double lambda = link.bar->largest_eigenvalue() + interface_stiffness(link) / smallest_face_mass(link);
+    return link.bar->settings().safety_factor * 2 / std::sqrt(lambda);
+  }
+
   double BarSpecimenCoupling::stable_time_step()
   {
     double dt = model_.stable_time_step();
-    for (const fem::Bar *bar : distinct_bars(links_))
+    for (const fem::Bar *bar : bars_)
       dt = std::min(dt, bar->stable_time_step());
     for (const auto &l : links_)
-      {
-        double m = INFINITY;
-        for (unsigned k = 0; k < l.bar->face_n_nodes(l.face); ++k)
-          m = std::min(m, l.bar->face_node_mass(l.face, k));
-        const double lambda = l.bar->largest_eigenvalue() + interface_stiffness(l) / m;
-        dt = std::min(dt, l.bar->settings().safety_factor * 2 / std::sqrt(lambda));
-      }
+      dt = std::min(dt, interface_time_step(l));
     return dt;
   }
 
@@ -150,7 +129,7 @@ namespace kolsky::coupling
     const double dem_dt = model_.stable_time_step();
     double best = dem_dt;
     out << "the DEM specimen (" << model_.stable_time_step_limiter() << ")";
-    for (const fem::Bar *bar : distinct_bars(links_))
+    for (const fem::Bar *bar : bars_)
       if (bar->stable_time_step() < best)
         {
           best = bar->stable_time_step();
@@ -159,17 +138,13 @@ namespace kolsky::coupling
         }
     for (const auto &l : links_)
       {
-        double m = INFINITY;
-        for (unsigned k = 0; k < l.bar->face_n_nodes(l.face); ++k)
-          m = std::min(m, l.bar->face_node_mass(l.face, k));
-        const double dt = l.bar->settings().safety_factor * 2 /
-                          std::sqrt(l.bar->largest_eigenvalue() + interface_stiffness(l) / m);
+        const double dt = interface_time_step(l);
         if (dt < best)
           {
             best = dt;
             out.str("");
             out << "the " << l.name << " interface (wall contact stiffness " << interface_stiffness(l)
-                << " N/m on face nodes of " << m << " kg)";
+                << " N/m on face nodes of " << smallest_face_mass(l) << " kg)";
           }
       }
     return out.str();
@@ -234,7 +209,6 @@ namespace kolsky::coupling
 
   void BarSpecimenCoupling::step(double dt)
   {
-    const auto bars = distinct_bars(links_);
     if (!forces_started_)
       {
         // Start the interface account at the current state. The bars' own
@@ -254,7 +228,7 @@ namespace kolsky::coupling
     model_.half_kick_and_drift(dt);
     timing_.dem += since(t0);
     t0 = clock::now();
-    for (fem::Bar *bar : bars)
+    for (fem::Bar *bar : bars_)
       {
         bar->half_kick(dt);
         bar->drift(dt);
@@ -266,7 +240,7 @@ namespace kolsky::coupling
     timing_.dem += since(t0);
     pull_forces(dt);
     t0 = clock::now();
-    for (fem::Bar *bar : bars)
+    for (fem::Bar *bar : bars_)
       {
         bar->compute_forces(bar->time());
         bar->half_kick(dt);
@@ -278,23 +252,10 @@ namespace kolsky::coupling
     time_ += dt;
   }
 
-  void BarSpecimenCoupling::step_bars_only(double dt)
-  {
-    for (fem::Bar *bar : distinct_bars(links_))
-      {
-        bar->half_kick(dt);
-        bar->drift(dt);
-        bar->compute_forces(bar->time());
-        bar->half_kick(dt);
-      }
-    time_ += dt;
-  }
-
   double BarSpecimenCoupling::bar_momentum(const fem::Bar &bar)
   {
     const auto &m = bar.lumped_mass();
-    auto &self = const_cast<fem::Bar &>(bar); // velocity() has no const overload
-    const auto &v = self.velocity();
+    const auto &v = bar.velocity();
     double p = 0;
     for (unsigned i = 0; i < m.size(); ++i)
       if (bar.dof_component(i) == 0)

@@ -1,13 +1,14 @@
 #pragma once
 
-// The one place where the FEM bars and the DEM specimen meet (SPEC 3.3).
+// The one place where the FEM bars and the DEM specimen meet (doc/model.md 3.3).
 // Each coupled bar end face is a flat rigid DEM wall. The wall's contact
 // force goes back into the bar at the same time level with the opposite
-// sign, through the FE shape functions at the load points (the contact
-// centroid for the plane-stress strip; the line of contact r in [0, t/2] for
-// the axisymmetric bar; the end node for the rod), and the wall moves with
-// the FE interpolation of the face at those same points, so that the work
-// through the interface is one product seen from both sides.
+// sign, through the face's shape functions (fem::FaceTrace) at the load
+// points (the contact centroid for the plane-stress strip; the line of
+// contact r in [0, t/2] for the axisymmetric bar; the end node for the rod),
+// and the wall moves with the same shape functions' interpolation of the face
+// at those points, so that the work through the interface is one product
+// seen from both sides.
 
 #include <kolsky/dem/model.h>
 #include <kolsky/fem/bar.h>
@@ -37,10 +38,9 @@ namespace kolsky::coupling
     double work_dem_side = 0;  ///< the DEM wall's own account of the work done on the particles [J]
   };
 
-  /// Steps DEM and bars together with one common step, in the order of SPEC
-  /// 3.3: half-kick both, drift both, faces -> walls, DEM forces, wall forces
-  /// -> faces, FE forces, half-kick both. The DEM may be `dormant` (not
-  /// integrated, faces not coupled) while no wave has reached the specimen.
+  /// Steps DEM and bars together with one common step, in the order of
+  /// doc/model.md 3.3: half-kick both, drift both, faces -> walls, DEM forces,
+  /// wall forces -> faces, FE forces, half-kick both.
   class BarSpecimenCoupling
   {
   public:
@@ -57,8 +57,6 @@ namespace kolsky::coupling
 
     /// One coupled step of dt. The bars must have been initialised.
     void step(double dt);
-    /// Steps only the bars (the DEM is at rest and the walls untouched).
-    void step_bars_only(double dt);
 
     const std::vector<InterfaceRecord> &interfaces() const { return records_; }
     /// Wall-clock seconds spent in the DEM and in the bars by step().
@@ -79,9 +77,14 @@ namespace kolsky::coupling
     void push_faces();
     void pull_forces(double dt);
     double interface_stiffness(const FaceLink &link) const;
+    /// The link's own stable step: its face nodes' smallest lumped mass
+    /// against the bar stiffness plus interface_stiffness().
+    double interface_time_step(const FaceLink &link) const;
+    double smallest_face_mass(const FaceLink &link) const;
 
     dem::Model &model_;
     std::vector<FaceLink> links_;
+    std::vector<fem::Bar *> bars_; // distinct bars of the links, in link order (each stepped once)
     std::vector<InterfaceRecord> records_;
     std::vector<std::vector<std::pair<double, double>>> points_; // load points (lateral, weight) a link
     std::vector<double> last_u_;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <kolsky/fem/face_trace.h>
 #include <kolsky/fem/pulse.h>
 
 #include <deal.II/lac/vector.h>
@@ -11,7 +12,7 @@
 
 namespace kolsky::fem
 {
-  /// The three bar discretisations (SPEC 3.1).
+  /// The three bar discretisations (doc/model.md 3.1).
   enum class BarModel
   {
     fem1d,       ///< elementary rod, 1D mesh, cross-section A
@@ -77,7 +78,7 @@ namespace kolsky::fem
     /// (classic Lysmer-Kuhlemeyer for body waves); the tangential one is ρ c_S.
     bool dashpot_uses_p_wave_speed = false;
     double safety_factor = 0.9; ///< dt_stable = safety × 2 / sqrt(λmax(M⁻¹K))
-    /// The loaded end becomes a dashpot when its pulse is over (SPEC 3.1).
+    /// The loaded end becomes a dashpot when its pulse is over (doc/model.md 3.1).
     bool loaded_end_absorbs_after_pulse = true;
     StiffnessOperator stiffness_operator = StiffnessOperator::automatic;
   };
@@ -93,7 +94,8 @@ namespace kolsky::fem
     double total() const { return kinetic + strain; }
   };
 
-  class BarImplBase;
+  class BarDiscretisation;
+  struct BarState;
 
   /// One explicit FE bar: a deal.II mesh along x in [0, length] (2D: y across
   /// the strip in [-d/2, d/2], or r in [0, d/2] for the axisymmetric bar, with
@@ -104,7 +106,7 @@ namespace kolsky::fem
   /// matrix or into the element matrices of a matrix-free CellStiffness.
   ///
   /// Time stepping is velocity Verlet, split so that a coupling can interleave
-  /// its own steps (SPEC 3.3):
+  /// its own steps (doc/model.md 3.3):
   ///     bar.half_kick(dt);          // v += dt/2 a            (opening kick)
   ///     bar.drift(dt);              // u += dt v, time += dt
   ///     ... read face positions, compute contact forces,
@@ -145,8 +147,9 @@ namespace kolsky::fem
     std::array<double, 2> cell_size() const;
 
     // ---------------------------------------------------------------- time step
-    /// 2 / sqrt(λmax(M⁻¹K)) with λmax from Lanczos (plus the Ritz residual, so
-    /// the estimate errs high), s. Computed on first use.
+    /// 2 / sqrt(λmax(M⁻¹K)) with λmax from largest_eigenvalue_estimate()
+    /// (Lanczos plus the Ritz residual, so the estimate errs high), s.
+    /// Computed on first use.
     double critical_time_step() const;
     double largest_eigenvalue() const;
     /// safety_factor × critical_time_step().
@@ -182,6 +185,9 @@ namespace kolsky::fem
     double time() const { return time_; }
 
     // ---------------------------------------------------------- end-face API
+    /// The end face's nodes, areas and shape functions: what spreads a face
+    /// force to the nodes and reads the face's motion back (0: x = 0, 1: x = length).
+    const FaceTrace &face_trace(unsigned face) const;
     /// Nodes of an end face, ordered by lateral coordinate (one node for fem1d).
     unsigned face_n_nodes(unsigned face) const;
     /// Lateral coordinate of a face node: y for fem2d, r for axisymmetric, 0 for fem1d (m).
@@ -190,8 +196,7 @@ namespace kolsky::fem
     double face_node_mass(unsigned face, unsigned k) const;
     /// The share of the face area a node carries, m² (sums to area()).
     double face_node_area(unsigned face, unsigned k) const;
-    /// Axial position x0 + u of a face node, m, and its axial velocity, m/s.
-    double face_node_position(unsigned face, unsigned k) const;
+    /// Axial displacement of a face node, m, and its axial velocity, m/s.
     double face_node_displacement(unsigned face, unsigned k) const;
     double face_node_velocity(unsigned face, unsigned k) const;
     /// Area-weighted mean axial displacement / velocity of the face.
@@ -199,11 +204,9 @@ namespace kolsky::fem
     double face_mean_velocity(unsigned face) const;
     /// Adds an axial force F (N, +x) acting at lateral coordinate `lateral`
     /// (y or r; ignored for fem1d) of the face, distributed to the face nodes
-    /// with the FE shape functions of the face. It enters the next
+    /// with face_trace(face).shape_values(lateral). It enters the next
     /// compute_forces() and is then cleared.
     void add_face_force(unsigned face, double lateral, double force);
-    /// Adds an axial force to one face node (same life time).
-    void add_face_node_force(unsigned face, unsigned k, double force);
     /// Adds F distributed as a uniform pressure F / A over the face.
     void add_face_uniform_force(unsigned face, double force);
     /// The face's axial force of the last compute_forces() from external face
@@ -230,6 +233,8 @@ namespace kolsky::fem
     // ------------------------------------------------- state (tests, analysis)
     dealii::Vector<double> &displacement();
     dealii::Vector<double> &velocity();
+    const dealii::Vector<double> &displacement() const;
+    const dealii::Vector<double> &velocity() const;
     const dealii::Vector<double> &lumped_mass() const;
     /// dst = K src.
     void apply_stiffness(const dealii::Vector<double> &src, dealii::Vector<double> &dst) const;
@@ -242,7 +247,9 @@ namespace kolsky::fem
   private:
     void check_face(unsigned face) const;
     BarSettings settings_;
-    std::unique_ptr<BarImplBase> impl_;
+    std::unique_ptr<BarDiscretisation> mesh_; // mesh and assembly, fixed once built
+    std::unique_ptr<BarState> state_;         // what the time loop advances
+    mutable double lambda_max_ = -1.0;        // computed on first use
     double dt_ = 0.0;
     double time_ = 0.0;
   };

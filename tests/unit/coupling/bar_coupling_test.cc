@@ -110,6 +110,9 @@ TEST(BarCoupling, TwoDimensionalBarsConserveMomentumToo)
       EXPECT_NEAR(p, p0, 1e-12 * std::abs(p0)) << fem::to_string(kind);
       const double dem_side = -c.interfaces()[0].work_dem_side;
       EXPECT_NEAR(s.bar->energy().external_work, dem_side, 1e-3 * std::abs(dem_side)) << fem::to_string(kind);
+      // The wall moves with the face trace that spreads its force on the bar.
+      EXPECT_NEAR(c.interfaces()[0].work_bar_side, s.bar->energy().external_work, 1e-3 * std::abs(dem_side))
+        << fem::to_string(kind);
     }
 }
 

@@ -10,3 +10,6 @@ kolsky_unit_test(NAME test_fem_pulse
 kolsky_unit_test(NAME test_fem_stiffness_operator
   SOURCES stiffness_operator_test.cc
   DEPENDS kolsky_fem)
+kolsky_unit_test(NAME test_fem_face_trace
+  SOURCES face_trace_test.cc
+  DEPENDS kolsky_fem)
