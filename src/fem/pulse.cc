@@ -1,11 +1,9 @@
+#include <kolsky/core/csv_table.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/fem/pulse.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -161,19 +159,6 @@ namespace kolsky::fem
       if (!(x > 0.0))
         throw std::invalid_argument(std::string("pulse ") + what + " must be positive");
     }
-
-    bool parse_number(const std::string &field, double &out)
-    {
-      std::size_t b = field.find_first_not_of(" \t\r");
-      std::size_t e = field.find_last_not_of(" \t\r");
-      if (b == std::string::npos)
-        return false;
-      const std::string f = field.substr(b, e - b + 1);
-      char *end = nullptr;
-      errno = 0;
-      out = std::strtod(f.c_str(), &end);
-      return end == f.c_str() + f.size() && errno == 0 && std::isfinite(out);
-    }
   } // namespace
 
   std::unique_ptr<Pulse> make_half_sine(double amplitude, double duration, double delay)
@@ -211,50 +196,23 @@ namespace kolsky::fem
 
   std::unique_ptr<Pulse> read_pulse_table(const std::string &path, double scale, double delay)
   {
-    std::ifstream in(path);
-    if (!in)
-      throw core::InputError(path + ": cannot open the pulse table");
+    core::CsvLayout layout;
+    layout.minimum_columns   = 2;
+    layout.header_is_caption = true; // such as "time [s], stress [Pa]"
+    layout.columns_meaning   = "a pulse table has two columns 'time [s], stress [Pa]'";
+    const core::CsvFile table = core::CsvFile::read(path, layout);
     std::vector<double> t, s;
-    std::string line;
-    unsigned number = 0;
-    bool header_allowed = true;
-    auto fail = [&](const std::string &what) {
-      throw core::InputError(path + ":" + std::to_string(number) + ": " + what);
-    };
-    while (std::getline(in, line))
+    for (std::size_t row = 0; row < table.rows(); ++row)
     {
-      ++number;
-      const std::size_t first = line.find_first_not_of(" \t\r");
-      if (first == std::string::npos || line[first] == '#')
-        continue;
-      std::vector<std::string> fields;
-      std::stringstream ss(line);
-      std::string field;
-      while (std::getline(ss, field, ','))
-        fields.push_back(field);
-      double tv = 0.0, sv = 0.0;
-      if (header_allowed && !fields.empty() && !parse_number(fields[0], tv))
-      {
-        header_allowed = false; // a header such as "time [s],stress [Pa]"
-        continue;
-      }
-      header_allowed = false;
-      if (fields.size() < 2)
-        fail("expected two columns 'time [s], stress [Pa]', found " +
-             std::to_string(fields.size()));
-      if (!parse_number(fields[0], tv))
-        fail("time '" + fields[0] + "' is not a number");
-      if (!parse_number(fields[1], sv))
-        fail("stress '" + fields[1] + "' is not a number");
+      const double tv = table.number(row, 0), sv = table.number(row, 1);
       if (!t.empty() && !(tv > t.back()))
-        fail("time " + num(tv) + " s does not increase (previous row has " + num(t.back()) +
-             " s); rows must be sorted by time");
+        throw core::InputError(table.where(row) + ": time " + num(tv) + " s does not increase (previous row has " +
+                               num(t.back()) + " s); rows must be sorted by time");
       t.push_back(tv);
       s.push_back(sv * scale);
     }
     if (t.size() < 2)
-      throw core::InputError(path + ":" + std::to_string(number) +
-                             ": a pulse table needs at least two rows of 'time [s], stress [Pa]'");
+      throw core::InputError(path + ": a pulse table needs at least two rows of 'time [s], stress [Pa]'");
     return make_table(std::move(t), std::move(s), delay, path);
   }
 } // namespace kolsky::fem

@@ -1,3 +1,4 @@
+#include <kolsky/core/csv_table.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/grains/image_grains.h>
 #include <kolsky/grains/random.h>
@@ -7,13 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <numeric>
 #include <queue>
 #include <tuple>
-#include <sstream>
 
 namespace kolsky::grains
 {
@@ -21,27 +20,6 @@ namespace kolsky::grains
 
   namespace
   {
-    std::string trim(const std::string &s)
-    {
-      const auto b = s.find_first_not_of(" \t\r\n");
-      if (b == std::string::npos)
-        return "";
-      const auto e = s.find_last_not_of(" \t\r\n");
-      return s.substr(b, e - b + 1);
-    }
-
-    std::vector<std::string> split_csv(const std::string &line)
-    {
-      std::vector<std::string> out;
-      std::stringstream ss(line);
-      std::string cell;
-      while (std::getline(ss, cell, ','))
-        out.push_back(trim(cell));
-      if (!line.empty() && line.back() == ',')
-        out.push_back("");
-      return out;
-    }
-
     bool parse_int(const std::string &s, int &v)
     {
       if (s.empty())
@@ -106,86 +84,89 @@ namespace kolsky::grains
     }
   } // namespace
 
+  namespace
+  {
+    core::CsvLayout mineral_table_layout()
+    {
+      core::CsvLayout layout;
+      layout.minimum_columns = 3;
+      layout.columns_meaning = "a mineral table has a mineral and a window per channel";
+      return layout;
+    }
+
+    /// The channels of the header 'mineral, <channel>_lo, <channel>_hi, ...'.
+    std::vector<std::string> channels_of(const core::CsvFile &file)
+    {
+      const auto &h     = file.header();
+      const std::string where = file.source() + (file.header_line() ? ":" + std::to_string(file.header_line()) : "");
+      if (h.size() < 3 || h.size() % 2 == 0 || lower(h[0]) != "mineral")
+        throw InputError(where + ": expected the header 'mineral, <channel>_lo, <channel>_hi, ...'");
+      std::vector<std::string> channels;
+      for (std::size_t i = 1; i < h.size(); i += 2)
+        {
+          const std::string &lo = h[i], &hi = h[i + 1];
+          if (lo.size() < 4 || hi.size() < 4 || lower(lo.substr(lo.size() - 3)) != "_lo" ||
+              lower(hi.substr(hi.size() - 3)) != "_hi" || lo.substr(0, lo.size() - 3) != hi.substr(0, hi.size() - 3))
+            throw InputError(where + ": header columns '" + lo + "', '" + hi + "': expected '<channel>_lo, <channel>_hi'");
+          channels.push_back(lo.substr(0, lo.size() - 3));
+        }
+      return channels;
+    }
+
+    MineralTable mineral_table_of(const core::CsvFile &file)
+    {
+      MineralTable t;
+      t.source   = file.source();
+      t.channels = channels_of(file);
+      for (std::size_t r = 0; r < file.rows(); ++r)
+        {
+          MineralTable::Row row;
+          row.mineral = file.text(r, 0);
+          row.line    = file.line(r);
+          const std::string what = file.where(r) + ": mineral '" + row.mineral + "', channel '";
+          for (std::size_t c = 0; c < t.channels.size(); ++c)
+            {
+              int lo = 0, hi = 0;
+              for (const std::size_t column : {1 + 2 * c, 2 + 2 * c})
+                if (!parse_int(file.text(r, column), column == 1 + 2 * c ? lo : hi))
+                  throw InputError(file.where(r, column) + ": '" + file.text(r, column) +
+                                   "' is not an integer: expected two integers for mineral '" + row.mineral +
+                                   "', channel '" + t.channels[c] + "'");
+              if (lo < 0 || hi > 255)
+                throw InputError(what + t.channels[c] + "': window " + std::to_string(lo) + ".." + std::to_string(hi) +
+                                 " leaves 0..255");
+              if (lo > hi)
+                throw InputError(what + t.channels[c] + "': window " + std::to_string(lo) + ".." + std::to_string(hi) +
+                                 " is empty (lo > hi)");
+              row.windows.emplace_back(lo, hi);
+            }
+          std::vector<const Box *> earlier;
+          for (const auto &e : t.rows)
+            earlier.push_back(&e.windows);
+          if (covered(row.windows, earlier))
+            throw InputError(file.where(r) + ": mineral '" + row.mineral +
+                             "': its windows lie entirely inside earlier rows, so it can never match "
+                             "(first matching row wins)");
+          t.rows.push_back(row);
+          if (std::find(t.minerals.begin(), t.minerals.end(), row.mineral) == t.minerals.end())
+            t.minerals.push_back(row.mineral);
+        }
+      if (t.rows.empty())
+        throw InputError(t.source + ": the mineral table has no mineral rows");
+      if (t.minerals.size() >= unclassified)
+        throw InputError(t.source + ": more than 254 minerals");
+      return t;
+    }
+  } // namespace
+
   MineralTable MineralTable::read(const std::string &path)
   {
-    std::ifstream in(path);
-    if (!in)
-      throw InputError(path + ": cannot read the mineral table");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parse(ss.str(), path);
+    return mineral_table_of(core::CsvFile::read(path, mineral_table_layout()));
   }
 
   MineralTable MineralTable::parse(const std::string &text, const std::string &name)
   {
-    MineralTable t;
-    t.source = name;
-    std::stringstream ss(text);
-    std::string raw;
-    unsigned line = 0;
-    bool have_header = false;
-    auto fail = [&](const std::string &what) { throw InputError(name + ":" + std::to_string(line) + ": " + what); };
-    while (std::getline(ss, raw))
-      {
-        ++line;
-        const auto hash = raw.find('#');
-        const std::string content = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
-        if (content.empty())
-          continue;
-        const auto cells = split_csv(content);
-        if (!have_header)
-          {
-            if (cells.size() < 3 || cells.size() % 2 == 0 || lower(cells[0]) != "mineral")
-              fail("expected the header 'mineral, <channel>_lo, <channel>_hi, ...'");
-            for (std::size_t i = 1; i < cells.size(); i += 2)
-              {
-                const std::string lo = cells[i], hi = cells[i + 1];
-                if (lo.size() < 4 || hi.size() < 4 || lower(lo.substr(lo.size() - 3)) != "_lo" ||
-                    lower(hi.substr(hi.size() - 3)) != "_hi" || lo.substr(0, lo.size() - 3) != hi.substr(0, hi.size() - 3))
-                  fail("header columns '" + lo + "', '" + hi + "': expected '<channel>_lo, <channel>_hi'");
-                t.channels.push_back(lo.substr(0, lo.size() - 3));
-              }
-            have_header = true;
-            continue;
-          }
-        if (cells.size() != 1 + 2 * t.channels.size())
-          fail("expected " + std::to_string(1 + 2 * t.channels.size()) + " columns (a mineral and a window per channel), found " +
-               std::to_string(cells.size()));
-        Row row;
-        row.mineral = cells[0];
-        row.line    = line;
-        if (row.mineral.empty())
-          fail("empty mineral name");
-        for (std::size_t c = 0; c < t.channels.size(); ++c)
-          {
-            int lo = 0, hi = 0;
-            if (!parse_int(cells[1 + 2 * c], lo) || !parse_int(cells[2 + 2 * c], hi))
-              fail("mineral '" + row.mineral + "', channel '" + t.channels[c] + "': expected two integers");
-            if (lo < 0 || hi > 255)
-              fail("mineral '" + row.mineral + "', channel '" + t.channels[c] + "': window " + std::to_string(lo) + ".." +
-                   std::to_string(hi) + " leaves 0..255");
-            if (lo > hi)
-              fail("mineral '" + row.mineral + "', channel '" + t.channels[c] + "': window " + std::to_string(lo) + ".." +
-                   std::to_string(hi) + " is empty (lo > hi)");
-            row.windows.emplace_back(lo, hi);
-          }
-        std::vector<const Box *> earlier;
-        for (const auto &r : t.rows)
-          earlier.push_back(&r.windows);
-        if (covered(row.windows, earlier))
-          fail("mineral '" + row.mineral + "': its windows lie entirely inside earlier rows, so it can never match "
-               "(first matching row wins)");
-        t.rows.push_back(row);
-        if (std::find(t.minerals.begin(), t.minerals.end(), row.mineral) == t.minerals.end())
-          t.minerals.push_back(row.mineral);
-      }
-    if (!have_header)
-      throw InputError(name + ": empty mineral table (expected a header 'mineral, <channel>_lo, <channel>_hi, ...')");
-    if (t.rows.empty())
-      throw InputError(name + ": the mineral table has no mineral rows");
-    if (t.minerals.size() >= unclassified)
-      throw InputError(name + ": more than 254 minerals");
-    return t;
+    return mineral_table_of(core::CsvFile::parse(text, name, mineral_table_layout()));
   }
 
   std::uint8_t MineralTable::mineral_of_row(std::size_t row) const

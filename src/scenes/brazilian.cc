@@ -78,8 +78,8 @@ namespace kolsky::scenes
 
       void declare_parameters(core::ParameterSet &prm) const override
       {
-        SpecimenSource::declare(prm, "build|file", "");
-        SpecimenRecipe::declare(prm);
+        grains::SpecimenSource::declare(prm, "build|file", "");
+        grains::SpecimenRecipe::declare(prm);
         {
           auto s = prm.subsection("Platens");
           prm.declare("Velocity", "0.05", Double(0),
@@ -182,8 +182,8 @@ namespace kolsky::scenes
 
     private:
       PlatenTest test_;
-      SpecimenSource source_;
-      SpecimenRecipe recipe_;
+      grains::SpecimenSource source_;
+      grains::SpecimenRecipe recipe_;
       double velocity_ = 0.05, modulus_ = 210e9, ratio_ = 2.5, friction_ = 0.3;
       double dt_requested_ = 0, damping_ = 0.7, max_time_ = 5e-3, post_peak_ = 0.8, post_peak_travel_ = 2e-3, energy_limit_ = 0.05;
       std::vector<double> gauge_positions_;
@@ -201,7 +201,7 @@ namespace kolsky::scenes
       options.threads = ctx.threads;
       options.local_damping = damping_;
       options.loading_axis = 0.0; // platens load along x, as the SHPB's bars do
-      DiscSpecimen disc = make_disc_specimen(ctx, source_, recipe_, options);
+      grains::DiscSpecimen disc = grains::make_disc_specimen(specimen_context(ctx), source_, recipe_, options);
       if (disc.rectangle != uniaxial)
         throw core::InputError(source_.file + ": the specimen file holds a " +
                                (disc.rectangle ? "rectangular block" : "disc") + "; the " + scene +

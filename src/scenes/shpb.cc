@@ -115,9 +115,9 @@ namespace kolsky::scenes
         fem::BarInput::declare(prm, "Incident bar", incident, options);
         fem::BarInput::declare(prm, "Transmitted bar", transmitted, options);
         fem::PulseInput::declare(prm);
-        SpecimenSource::declare(prm, "build|file|none",
+        grains::SpecimenSource::declare(prm, "build|file|none",
                                 "the bars meet directly through a penalty contact (a calibration run).");
-        SpecimenRecipe::declare(prm);
+        grains::SpecimenRecipe::declare(prm);
         {
           auto s = prm.subsection("Interface");
           prm.declare("Wall modulus", "210e9", Double(0),
@@ -239,8 +239,8 @@ namespace kolsky::scenes
 
       fem::BarSettings incident_, transmitted_;
       fem::PulseInput pulse_;
-      SpecimenSource source_;
-      SpecimenRecipe recipe_;
+      grains::SpecimenSource source_;
+      grains::SpecimenRecipe recipe_;
       double wall_modulus_ = 210e9, wall_ratio_ = 2.5, wall_friction_ = 0, bar_contact_factor_ = 10;
       double dt_requested_ = 0, wake_margin_ = 10e-6, specimen_time_ = 160e-6, energy_limit_ = 0.05;
       double local_damping_ = 0;
@@ -312,14 +312,14 @@ namespace kolsky::scenes
       // ---- the bars ---------------------------------------------------
       auto build_start = clock_type::now();
       const bool with_specimen = source_.source != "none";
-      DiscSpecimen disc;
+      grains::DiscSpecimen disc;
       if (with_specimen)
         {
           dem::ModelOptions options;
           options.threads = ctx.threads;
           options.loading_axis = 0.0; // bars along x
           options.local_damping = local_damping_;
-          disc = make_disc_specimen(ctx, source_, recipe_, options);
+          disc = grains::make_disc_specimen(specimen_context(ctx), source_, recipe_, options);
         }
       dem::Model *model = disc.model.get();
       const double thickness = with_specimen ? model->thickness() : recipe_.thickness();

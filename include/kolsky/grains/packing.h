@@ -42,8 +42,8 @@ namespace kolsky::grains
   /// sampling: the Gaussian restricted to the window, not clipped onto it).
   struct RadiusDistribution
   {
-    double r_min = 0.08e-3;        ///< m; SPEC 2.1
-    double r_max = 0.08e-3 * 1.66; ///< m; SPEC 2.1
+    double r_min = 0.08e-3;        ///< m; doc/model.md 2.1
+    double r_max = 0.08e-3 * 1.66; ///< m; doc/model.md 2.1
     /// m, of the untruncated Gaussian: the centre of [r_min, r_max]. (A mean
     /// of 0.085 mm with std 0.01 mm gives the paper's particle count, 62,600
     /// of its 68,693, but near-equal discs pack into hexagonal patches, and the
@@ -137,7 +137,7 @@ namespace kolsky::grains
 
   /// `gap` decides what counts as a contact (the bonding gap tolerance);
   /// `modulus` (Pa) and `thickness` (m) turn the largest overlap into the force of
-  /// the linear contact law of SPEC 2.3.
+  /// the linear contact law of doc/model.md 2.3.
   PackingStatistics packing_statistics(const Packing &packing, double gap, double modulus,
                                        double thickness);
 } // namespace kolsky::grains

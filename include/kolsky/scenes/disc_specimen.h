@@ -1,63 +1,25 @@
 #pragma once
 
-// What the scenes that load a grain-based disc share: where the disc comes
-// from (built or loaded, plain or flattened), its extent, and the crack,
-// damage and fragment report of a loaded disc. The SHPB scene loads it with
-// bars, the Brazilian scene with platens; both along x.
+// What the scenes that load a grain-based disc (grains::DiscSpecimen) share:
+// the crack, damage and fragment report, the energy account and the gauges'
+// elastic fit. The SHPB scene loads the disc with bars, the Brazilian scene
+// with platens; both along x.
 
 #include <kolsky/analysis/crack_pattern.h>
 #include <kolsky/analysis/disc_elasticity.h>
 #include <kolsky/dem/model.h>
+#include <kolsky/grains/disc_specimen.h>
 #include <kolsky/scenes/scene.h>
 #include <kolsky/scenes/specimen.h>
 
 #include <array>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace kolsky::scenes
 {
-  /// Subsection "Specimen source": build the disc from the recipe, or load a
-  /// specimen file, and the flattening angle of its loaded flats.
-  struct SpecimenSource
-  {
-    std::string source = "build"; ///< build, file (or none where the scene allows it)
-    std::string file;
-    double flattening_deg = 0;    ///< loading angle 2 alpha of the flats; 0 = plain disc
-
-    /// `choices` is the Selection pattern of Source ("build|file" or
-    /// "build|file|none"); `none_meaning` documents none when allowed.
-    static void declare(core::ParameterSet &prm, const std::string &choices, const std::string &none_meaning);
-    /// Reads the entries; a built flattened disc is packed to its flats
-    /// (recipe.flatten).
-    void parse(const core::ParameterSet &prm, SpecimenRecipe &recipe);
-  };
-
-  /// A disc in a DEM model, with the extent the loading faces and the
-  /// measurements are placed by.
-  struct DiscSpecimen
-  {
-    std::unique_ptr<dem::Model> model;
-    std::size_t grains = 0;
-    double x_min = 0, x_max = 0, y_min = 0, y_max = 0; ///< bounding box of the particles [m]
-    double diameter = 0; ///< D of the stress formula (across the flats' normal if flattened) [m]
-    bool rectangle = false; ///< a rectangular block (the uniaxial test's), not a disc
-
-    /// The bounding-box centre [m].
-    dem::Vec2 centre() const { return {0.5 * (x_min + x_max), 0.5 * (y_min + y_max)}; }
-    /// The loaded faces sit at x = centre().x +- this [m].
-    double face_half_distance() const { return 0.5 * (x_max - x_min); }
-  };
-
-  /// Builds (or loads and, when flattened, cuts) the disc into a new model
-  /// with `options` (thickness from the specimen). Reports the specimen's
-  /// counts and extent under "specimen." in the summary.
-  DiscSpecimen make_disc_specimen(RunContext &ctx, const SpecimenSource &source, const SpecimenRecipe &recipe,
-                                  dem::ModelOptions options);
-
   /// Subsection "Crack pattern": the zones that tell splitting from crushing.
   struct CrackPatternSettings
   {
@@ -82,7 +44,7 @@ namespace kolsky::scenes
   /// 0 to `damage_span` at `damage_interval` with its Weibull fit, and the
   /// fragments of the intact bonds, into the summary. Crack times are
   /// reported as DEM time + `time_offset`.
-  CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const DiscSpecimen &disc,
+  CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const grains::DiscSpecimen &disc,
                                           const CrackPatternSettings &settings, double time_offset,
                                           double damage_span, double damage_interval);
 

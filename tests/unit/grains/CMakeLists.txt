@@ -2,3 +2,4 @@ kolsky_unit_test(NAME test_grains_packing SOURCES packing_test.cc DEPENDS kolsky
 kolsky_unit_test(NAME test_grains_tessellation SOURCES tessellation_test.cc DEPENDS kolsky_grains)
 kolsky_unit_test(NAME test_grains_image SOURCES image_test.cc DEPENDS kolsky_grains)
 kolsky_unit_test(NAME test_grains_specimen_file SOURCES specimen_file_test.cc DEPENDS kolsky_grains)
+kolsky_unit_test(NAME test_grains_specimen_recipe SOURCES specimen_recipe_test.cc DEPENDS kolsky_grains)

@@ -47,7 +47,7 @@ namespace
   }
 } // namespace
 
-// The paper's specimen: a 50 mm disc of 0.08..0.1328 mm discs (SPEC 2.1).
+// The paper's specimen: a 50 mm disc of 0.08..0.1328 mm discs (doc/model.md 2.1).
 TEST(Packing, PaperDisc)
 {
   PackingParameters P;
@@ -73,7 +73,7 @@ TEST(Packing, PaperDisc)
   std::cout << "packing.radius_mean = " << mean_r << " m (law " << P.radii.truncated_mean() << " m)\n";
   EXPECT_NEAR(mean_r, P.radii.truncated_mean(), 0.03 * P.radii.truncated_mean());
   EXPECT_GT(s.particles, 40000u);
-  // SPEC 2.1: dense, area fraction at least 0.82.
+  // doc/model.md 2.1: dense, area fraction at least 0.82.
   EXPECT_GE(s.area_fraction, 0.82);
   EXPECT_GE(inner_fraction(b.packing, 0.020), 0.82);
   EXPECT_LT(s.fabric_anisotropy, 0.05);
