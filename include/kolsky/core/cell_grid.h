@@ -85,10 +85,13 @@ namespace kolsky::core
       items_.resize(n);
       for (std::size_t i = 0; i < n; ++i)
         items_[fill_[item_cell_[i]]++] = std::uint32_t(i);
-      std::fill(head_.begin(), head_.end(), none);
-      std::fill(tail_.begin(), tail_.end(), none);
-      chain_.clear();
-      chain_next_.clear();
+      if (!chain_.empty()) // the chains are all empty unless points were inserted
+        {
+          std::fill(head_.begin(), head_.end(), none);
+          std::fill(tail_.begin(), tail_.end(), none);
+          chain_.clear();
+          chain_next_.clear();
+        }
     }
 
     /// Adds point `id` at (x, y) after those of the last build.
