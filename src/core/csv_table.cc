@@ -198,11 +198,14 @@ namespace kolsky::core
   {
     const std::string where   = source_ + ":" + std::to_string(number);
     const std::string meaning = layout.columns_meaning.empty() ? "" : "; " + layout.columns_meaning;
-    if (count < layout.minimum_columns)
-      throw InputError(where + ": " + plural(count, "column") + ": expected at least " +
-                       std::to_string(layout.minimum_columns) + meaning);
     if (count == columns_)
-      return;
+      {
+        // The header or the first row sets the columns; the caller needs so many.
+        if (count < layout.minimum_columns)
+          throw InputError(where + ": " + plural(count, "column") + ": expected at least " +
+                           std::to_string(layout.minimum_columns) + meaning);
+        return;
+      }
     const bool named = !header_.empty();
     std::string names;
     for (const auto &h : header_)
