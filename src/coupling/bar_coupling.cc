@@ -125,7 +125,7 @@ namespace kolsky::coupling
       r_min = std::min(r_min, r);
     const double width = link.bar->settings().diameter;
     const double count = std::max<double>(double(model_.wall_contact_count(link.wall)), std::ceil(width / (2 * r_min)));
-    return count * 2 * model_.thickness() * model_.wall_spec(link.wall).modulus;
+    return dem::pfc_wall_stiffness(model_.wall_spec(link.wall).modulus, model_.thickness(), count);
   }
 
   double BarSpecimenCoupling::stable_time_step()

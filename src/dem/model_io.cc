@@ -1,7 +1,6 @@
-// Checkpoints and the crack log of the DEM model.
+// Checkpoints of the DEM model.
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/model.h>
-#include <kolsky/io/results_file.h>
 
 #include <cstring>
 #include <fstream>
@@ -125,26 +124,29 @@ namespace kolsky::dem
     io.vec(c.i), io.vec(c.j), io.vec(c.state), io.vec(c.klass), io.vec(c.fs_linear), io.vec(c.fs_bond);
     io.vec(c.m_bond), io.vec(c.gap_bond), io.vec(c.tensile), io.vec(c.cohesion);
     io.vec(c.fx), io.vec(c.fy), io.vec(c.mi), io.vec(c.mj);
-    io.vec(m.first_i_), io.vec(m.first_j_), io.vec(m.by_j_);
-    io.vec(m.wc_wall_), io.vec(m.wc_particle_), io.vec(m.wc_fs_), io.vec(m.wc_fx_), io.vec(m.wc_fy_),
-      io.vec(m.wc_m_);
+    NeighbourList &list = m.list_;
+    io.vec(list.first_i_), io.vec(list.first_j_), io.vec(list.by_j_);
+    Walls &walls = m.walls_;
+    io.vec(walls.wc_wall_), io.vec(walls.wc_particle_), io.vec(walls.wc_fs_), io.vec(walls.wc_fx_),
+      io.vec(walls.wc_fy_), io.vec(walls.wc_m_);
 
-    std::uint64_t nw = m.walls_.size();
+    std::uint64_t nw = walls.walls_.size();
     io.pod(nw);
-    m.walls_.resize(nw);
-    for (Wall &w : m.walls_)
+    walls.walls_.resize(nw);
+    for (Walls::Wall &w : walls.walls_)
       {
         io.pod(w.spec.a), io.pod(w.spec.b), io.pod(w.spec.drive), io.pod(w.spec.modulus);
         io.pod(w.spec.stiffness_ratio), io.pod(w.spec.friction), io.str(w.spec.name);
         io.pod(w.offset), io.pod(w.velocity), io.pod(w.force), io.pod(w.offset_at_forces);
         io.pod(w.moment_origin), io.pod(w.work), io.pod(w.travel);
       }
-    io.vec(m.cracks_);
-    io.pod(m.time_), io.pod(m.steps_), io.pod(m.rebuilds_), io.pod(m.travel_), io.pod(m.list_valid_);
-    io.pod(m.forces_valid_), io.pod(m.skin_);
-    io.pod(m.slip_), io.pod(m.local_damp_), io.pod(m.visc_damp_), io.pod(m.broken_), io.pod(m.initial_);
-    io.pod(m.held_work_), io.pod(m.last_dt_), io.pod(m.account_started_);
-    io.vec(m.held_), io.vec(m.held_fx_), io.vec(m.held_fy_), io.vec(m.held_m_);
+    io.vec(m.cracks_.records_);
+    io.pod(m.time_), io.pod(m.steps_), io.pod(m.rebuilds_), io.pod(list.travel_), io.pod(list.valid_);
+    io.pod(m.forces_valid_), io.pod(list.skin_);
+    EnergyAccount &a = m.account_;
+    io.pod(a.slip), io.pod(a.local_damping), io.pod(a.viscous_damping), io.pod(a.broken), io.pod(a.initial);
+    io.pod(a.held_work), io.pod(m.last_dt_), io.pod(a.started);
+    io.vec(a.held_), io.vec(a.held_fx_), io.vec(a.held_fy_), io.vec(a.held_m_);
   }
 
   void Model::save_checkpoint(const std::string &path) const
@@ -190,39 +192,5 @@ namespace kolsky::dem
     opt_.threads             = threads;
     opt_.min_parallel_blocks = min_blocks;
     update_coefficients();
-  }
-
-  void Model::write_cracks(io::ResultsFile &file, const std::string &group) const
-  {
-    std::vector<double> t, x, y, a, w, r, e;
-    std::vector<std::int64_t> tg, sh, i, j;
-    for (const CrackRecord &c : cracks_)
-      {
-        t.push_back(c.time);
-        x.push_back(c.x);
-        y.push_back(c.y);
-        a.push_back(c.angle);
-        w.push_back(c.width);
-        r.push_back(c.radius);
-        e.push_back(c.energy);
-        tg.push_back(c.transgranular ? 1 : 0);
-        sh.push_back(c.shear ? 1 : 0);
-        i.push_back(c.i);
-        j.push_back(c.j);
-      }
-    file.write_vector(group + "/time", t, "s");
-    file.write_vector(group + "/x", x, "m");
-    file.write_vector(group + "/y", y, "m");
-    file.write_vector(group + "/angle", a, "deg");
-    file.write_vector(group + "/width", w, "m");
-    file.write_vector(group + "/radius", r, "m");
-    file.write_vector(group + "/energy", e, "J");
-    file.write_vector(group + "/transgranular", tg, "1");
-    file.write_vector(group + "/shear", sh, "1");
-    file.write_vector(group + "/particle_i", i, "1");
-    file.write_vector(group + "/particle_j", j, "1");
-    file.write_attribute(group + "/angle", "measured_from",
-                         "crack line (perpendicular to the bond axis) from the loading axis at " +
-                           std::to_string(opt_.loading_axis) + " deg from x");
   }
 } // namespace kolsky::dem

@@ -1,3 +1,4 @@
+#include <kolsky/dem/contact_law.h>
 #include <kolsky/grains/packing.h>
 #include <kolsky/grains/random.h>
 
@@ -657,7 +658,7 @@ namespace kolsky::grains
         if (overlap > s.max_overlap)
           {
             s.max_overlap = overlap;
-            s.max_overlap_force = 2 * std::min(R1, R2) * thickness * modulus / (R1 + R2) * overlap;
+            s.max_overlap_force = dem::pfc_normal_stiffness(modulus, R1, R2, thickness) * overlap;
           }
       }
     if (!contacts.empty())

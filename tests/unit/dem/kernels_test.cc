@@ -1,4 +1,4 @@
-// The stateless contact kernels against the formulas of SPEC 2.3.
+// The stateless contact kernels against the formulas of doc/model.md 2.3.
 #include <kolsky/dem/contact_law.h>
 
 #include <gtest/gtest.h>

@@ -1,0 +1,209 @@
+#include <kolsky/core/input_error.h>
+#include <kolsky/dem/neighbour_list.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace kolsky::dem
+{
+  CellBins bin_particles(const Particles &p, double min_cell)
+  {
+    const std::size_t n = p.size();
+    CellBins bins;
+    double x0 = p.x[0], x1 = p.x[0], y0 = p.y[0], y1 = p.y[0];
+    for (std::size_t q = 0; q < n; ++q)
+      {
+        x0 = std::min(x0, p.x[q]);
+        x1 = std::max(x1, p.x[q]);
+        y0 = std::min(y0, p.y[q]);
+        y1 = std::max(y1, p.y[q]);
+      }
+    if (!std::isfinite(x0 + x1 + y0 + y1))
+      throw core::RunAborted("DEM: a particle position is not finite (the run became unstable)");
+    double cell = min_cell;
+    // A far outlier must not make the grid huge: grow the cells instead.
+    while (((x1 - x0) / cell + 1) * ((y1 - y0) / cell + 1) > 4.0 * double(n) + 64.0)
+      cell *= 1.5;
+    bins.x0 = x0, bins.y0 = y0, bins.cell = cell;
+    bins.ncx = std::size_t((x1 - x0) / cell) + 1;
+    bins.ncy = std::size_t((y1 - y0) / cell) + 1;
+    std::vector<std::uint32_t> cell_of(n);
+    bins.start.assign(bins.ncx * bins.ncy + 1, 0);
+    bins.order.resize(n);
+    for (std::size_t q = 0; q < n; ++q)
+      {
+        const std::size_t cx = std::min(bins.ncx - 1, std::size_t((p.x[q] - x0) / cell));
+        const std::size_t cy = std::min(bins.ncy - 1, std::size_t((p.y[q] - y0) / cell));
+        cell_of[q]           = std::uint32_t(cy * bins.ncx + cx);
+        ++bins.start[cell_of[q] + 1];
+      }
+    std::partial_sum(bins.start.begin(), bins.start.end(), bins.start.begin());
+    std::vector<std::uint32_t> fill(bins.start.begin(), bins.start.end() - 1);
+    for (std::size_t q = 0; q < n; ++q)
+      bins.order[fill[cell_of[q]]++] = std::uint32_t(q);
+    return bins;
+  }
+
+  std::vector<std::uint64_t> candidate_pairs(const Particles &p, double reach)
+  {
+    const std::size_t n = p.size();
+    std::vector<std::uint64_t> keys;
+    if (n == 0)
+      return keys;
+    double rmax = 0;
+    for (double r : p.radius)
+      rmax = std::max(rmax, r);
+    const CellBins bins = bin_particles(p, 2 * rmax + reach);
+    keys.reserve(4 * n);
+    auto test = [&](std::uint32_t a, std::uint32_t b) {
+      const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a];
+      const double r  = p.radius[a] + p.radius[b] + reach;
+      if (dx * dx + dy * dy < r * r)
+        keys.push_back(a < b ? pair_key(a, b) : pair_key(b, a));
+    };
+    // each pair of cells once: the cell itself and four of its eight neighbours
+    const long offsets[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    const std::vector<std::uint32_t> &start = bins.start, &order = bins.order;
+    for (std::size_t cy = 0; cy < bins.ncy; ++cy)
+      for (std::size_t cx = 0; cx < bins.ncx; ++cx)
+        {
+          const std::size_t c = cy * bins.ncx + cx;
+          for (std::uint32_t u = start[c]; u < start[c + 1]; ++u)
+            {
+              for (std::uint32_t v = u + 1; v < start[c + 1]; ++v)
+                test(order[u], order[v]);
+              for (const auto &o : offsets)
+                {
+                  const long nx = long(cx) + o[0], ny = long(cy) + o[1];
+                  if (nx < 0 || nx >= long(bins.ncx) || ny >= long(bins.ncy))
+                    continue;
+                  const std::size_t d = std::size_t(ny) * bins.ncx + std::size_t(nx);
+                  for (std::uint32_t v = start[d]; v < start[d + 1]; ++v)
+                    test(order[u], order[v]);
+                }
+            }
+        }
+    std::sort(keys.begin(), keys.end());
+    return keys;
+  }
+
+  namespace
+  {
+    // Walks the sorted old list and the sorted keys together: visit(from, to)
+    // for an old contact that stays, fresh(key) for a new pair.
+    template <class Keep, class Fresh>
+    void walk_merge(const Contacts &old, const std::vector<std::uint64_t> &keys, Keep &&keep, Fresh &&fresh)
+    {
+      const std::size_t na = old.size(), nb = keys.size();
+      std::size_t a = 0, b = 0;
+      while (a < na || b < nb)
+        {
+          const std::uint64_t ka = a < na ? pair_key(old.i[a], old.j[a]) : ~std::uint64_t(0);
+          const std::uint64_t kb = b < nb ? keys[b] : ~std::uint64_t(0);
+          if (ka == kb)
+            keep(a), ++a, ++b;
+          else if (ka < kb)
+            {
+              if (old.state[a] & contact_bonded)
+                keep(a);
+              ++a;
+            }
+          else
+            fresh(kb), ++b;
+        }
+    }
+  } // namespace
+
+  Contacts merge_contacts(const Contacts &old, const std::vector<std::uint64_t> &keys, const Particles &p)
+  {
+    std::size_t count = 0;
+    walk_merge(old, keys, [&](std::size_t) { ++count; }, [&](std::uint64_t) { ++count; });
+    Contacts merged;
+    merged.resize(count);
+    std::size_t m = 0;
+    walk_merge(
+      old, keys, [&](std::size_t from) { merged.copy_from(old, from, m++); },
+      [&](std::uint64_t key) {
+        const std::uint32_t pi = std::uint32_t(key >> 32), pj = std::uint32_t(key & 0xffffffffu);
+        merged.make_fresh(m++, pi, pj, contact_class_of(p, pi, pj));
+      });
+    return merged;
+  }
+
+  void NeighbourList::rebuild(Contacts &contacts, Particles &p, double skin_option, double search_extra)
+  {
+    const std::size_t n = p.size();
+    if (p.x.capacity() > n + n / 8)
+      p.shrink_to_fit();
+    double rmax = 0;
+    for (double r : p.radius)
+      rmax = std::max(rmax, r);
+    skin_  = skin_option > 0 ? skin_option : 0.2 * rmax;
+    reach_ = std::max(skin_, search_extra);
+    {
+      const std::vector<std::uint64_t> keys = candidate_pairs(p, reach_);
+      contacts = merge_contacts(contacts, keys, p);
+    }
+    build_csr(contacts, n);
+    travel_ = 0;
+    valid_  = true;
+  }
+
+  bool NeighbourList::needs_rebuild(double max_wall_travel) const
+  {
+    return 2.0 * travel_ > skin_ || travel_ + max_wall_travel > skin_;
+  }
+
+  void NeighbourList::build_csr(const Contacts &contacts, std::size_t n)
+  {
+    const std::size_t nc = contacts.size();
+    first_i_.assign(n + 1, 0);
+    first_j_.assign(n + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c)
+      {
+        ++first_i_[contacts.i[c] + 1];
+        ++first_j_[contacts.j[c] + 1];
+      }
+    std::partial_sum(first_i_.begin(), first_i_.end(), first_i_.begin());
+    std::partial_sum(first_j_.begin(), first_j_.end(), first_j_.begin());
+    by_j_.resize(nc);
+    std::vector<std::uint32_t> fill(first_j_.begin(), first_j_.end() - 1);
+    for (std::size_t c = 0; c < nc; ++c)
+      by_j_[fill[contacts.j[c]]++] = std::uint32_t(c);
+  }
+
+  void NeighbourList::gather(const Contacts &contacts, Particles &p, std::size_t lo, std::size_t hi) const
+  {
+    double *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict mo = p.moment.data();
+    const double *__restrict cfx = contacts.fx.data(), *__restrict cfy = contacts.fy.data();
+    const double *__restrict cmi = contacts.mi.data(), *__restrict cmj = contacts.mj.data();
+    const std::uint32_t *__restrict fi = first_i_.data(), *__restrict fj = first_j_.data();
+    const std::uint32_t *__restrict bj = by_j_.data();
+    for (std::size_t q = lo; q < hi; ++q)
+      {
+        double sx = 0, sy = 0, sm = 0;
+        for (std::uint32_t c = fi[q]; c < fi[q + 1]; ++c)
+          {
+            sx += cfx[c];
+            sy += cfy[c];
+            sm += cmi[c];
+          }
+        for (std::uint32_t e = fj[q]; e < fj[q + 1]; ++e)
+          {
+            const std::uint32_t c = bj[e];
+            sx -= cfx[c];
+            sy -= cfy[c];
+            sm += cmj[c];
+          }
+        fx[q] = sx;
+        fy[q] = sy;
+        mo[q] = sm;
+      }
+  }
+
+  std::size_t NeighbourList::bytes() const
+  {
+    return (first_i_.capacity() + first_j_.capacity() + by_j_.capacity()) * 4;
+  }
+} // namespace kolsky::dem
