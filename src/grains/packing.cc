@@ -1,4 +1,5 @@
 #include <kolsky/core/cell_grid.h>
+#include <kolsky/dem/contact_law.h>
 #include <kolsky/grains/packing.h>
 #include <kolsky/grains/random.h>
 
@@ -731,7 +732,7 @@ namespace kolsky::grains
         if (overlap > s.max_overlap)
           {
             s.max_overlap = overlap;
-            s.max_overlap_force = 2 * std::min(R1, R2) * thickness * modulus / (R1 + R2) * overlap;
+            s.max_overlap_force = dem::pfc_normal_stiffness(modulus, R1, R2, thickness) * overlap;
           }
       }
     if (!contacts.empty())
