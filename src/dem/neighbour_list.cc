@@ -7,10 +7,9 @@
 
 namespace kolsky::dem
 {
-  CellBins bin_particles(const Particles &p, double min_cell)
+  core::CellGrid bin_particles(const Particles &p, double min_cell)
   {
     const std::size_t n = p.size();
-    CellBins bins;
     double x0 = p.x[0], x1 = p.x[0], y0 = p.y[0], y1 = p.y[0];
     for (std::size_t q = 0; q < n; ++q)
       {
@@ -25,24 +24,9 @@ namespace kolsky::dem
     // A far outlier must not make the grid huge: grow the cells instead.
     while (((x1 - x0) / cell + 1) * ((y1 - y0) / cell + 1) > 4.0 * double(n) + 64.0)
       cell *= 1.5;
-    bins.x0 = x0, bins.y0 = y0, bins.cell = cell;
-    bins.ncx = std::size_t((x1 - x0) / cell) + 1;
-    bins.ncy = std::size_t((y1 - y0) / cell) + 1;
-    std::vector<std::uint32_t> cell_of(n);
-    bins.start.assign(bins.ncx * bins.ncy + 1, 0);
-    bins.order.resize(n);
-    for (std::size_t q = 0; q < n; ++q)
-      {
-        const std::size_t cx = std::min(bins.ncx - 1, std::size_t((p.x[q] - x0) / cell));
-        const std::size_t cy = std::min(bins.ncy - 1, std::size_t((p.y[q] - y0) / cell));
-        cell_of[q]           = std::uint32_t(cy * bins.ncx + cx);
-        ++bins.start[cell_of[q] + 1];
-      }
-    std::partial_sum(bins.start.begin(), bins.start.end(), bins.start.begin());
-    std::vector<std::uint32_t> fill(bins.start.begin(), bins.start.end() - 1);
-    for (std::size_t q = 0; q < n; ++q)
-      bins.order[fill[cell_of[q]]++] = std::uint32_t(q);
-    return bins;
+    core::CellGrid grid(x0, y0, cell, int((x1 - x0) / cell) + 1, int((y1 - y0) / cell) + 1);
+    grid.build(n, [&](std::size_t q) { return std::pair(p.x[q], p.y[q]); });
+    return grid;
   }
 
   std::vector<std::uint64_t> candidate_pairs(const Particles &p, double reach)
@@ -54,7 +38,7 @@ namespace kolsky::dem
     double rmax = 0;
     for (double r : p.radius)
       rmax = std::max(rmax, r);
-    const CellBins bins = bin_particles(p, 2 * rmax + reach);
+    const core::CellGrid grid = bin_particles(p, 2 * rmax + reach);
     keys.reserve(4 * n);
     auto test = [&](std::uint32_t a, std::uint32_t b) {
       const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a];
@@ -64,21 +48,22 @@ namespace kolsky::dem
     };
     // each pair of cells once: the cell itself and four of its eight neighbours
     const long offsets[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
-    const std::vector<std::uint32_t> &start = bins.start, &order = bins.order;
-    for (std::size_t cy = 0; cy < bins.ncy; ++cy)
-      for (std::size_t cx = 0; cx < bins.ncx; ++cx)
+    const std::vector<std::uint32_t> &start = grid.cell_start(), &order = grid.items();
+    const long ncx = grid.nx(), ncy = grid.ny();
+    for (long cy = 0; cy < ncy; ++cy)
+      for (long cx = 0; cx < ncx; ++cx)
         {
-          const std::size_t c = cy * bins.ncx + cx;
+          const std::size_t c = grid.cell_index(int(cx), int(cy));
           for (std::uint32_t u = start[c]; u < start[c + 1]; ++u)
             {
               for (std::uint32_t v = u + 1; v < start[c + 1]; ++v)
                 test(order[u], order[v]);
               for (const auto &o : offsets)
                 {
-                  const long nx = long(cx) + o[0], ny = long(cy) + o[1];
-                  if (nx < 0 || nx >= long(bins.ncx) || ny >= long(bins.ncy))
+                  const long nx = cx + o[0], ny = cy + o[1];
+                  if (nx < 0 || nx >= ncx || ny >= ncy)
                     continue;
-                  const std::size_t d = std::size_t(ny) * bins.ncx + std::size_t(nx);
+                  const std::size_t d = grid.cell_index(int(nx), int(ny));
                   for (std::uint32_t v = start[d]; v < start[d + 1]; ++v)
                     test(order[u], order[v]);
                 }

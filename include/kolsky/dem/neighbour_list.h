@@ -5,6 +5,7 @@
 // contacts that stay (and of every intact bond), and a CSR layout lists
 // each particle's contacts for the force gather. doc/model.md 2.4.
 
+#include <kolsky/core/cell_grid.h>
 #include <kolsky/dem/blocks.h>
 #include <kolsky/dem/contacts.h>
 #include <kolsky/dem/particles.h>
@@ -17,18 +18,12 @@ namespace kolsky::dem
   /// Key of the pair (a, b): a in the high word, so that keys sort by (a, b).
   inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(a) << 32) | b; }
 
-  /// Particles binned into square cells, as a counting sort: the particles
-  /// of cell c are order[start[c] .. start[c+1]), cell c = cy ncx + cx.
-  struct CellBins
-  {
-    double x0 = 0, y0 = 0, cell = 0;
-    std::size_t ncx = 0, ncy = 0;
-    std::vector<std::uint32_t> start, order;
-  };
-  /// Bins the n > 0 particles into cells of at least `min_cell` (larger when
-  /// a far outlier would make the grid huge). Throws core::RunAborted when a
+  /// Bins the n > 0 particles into a grid of cells of at least `min_cell`
+  /// over their bounding box (larger cells when a far outlier would make the
+  /// grid huge): the particles of cell c are items()[cell_start()[c] ..
+  /// cell_start()[c+1]), in increasing index. Throws core::RunAborted when a
   /// position is not finite.
-  CellBins bin_particles(const Particles &p, double min_cell);
+  core::CellGrid bin_particles(const Particles &p, double min_cell);
 
   /// Keys (pair_key, a < b) of the pairs whose gap is below `reach`, sorted.
   std::vector<std::uint64_t> candidate_pairs(const Particles &p, double reach);

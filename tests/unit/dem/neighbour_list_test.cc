@@ -25,17 +25,22 @@ namespace
 TEST(DemNeighbourList, BinsHoldEveryParticleOnceInItsCell)
 {
   const Particles p    = random_particles(500, 1);
-  const CellBins bins  = bin_particles(p, 1.5e-4);
-  ASSERT_EQ(bins.order.size(), p.size());
-  std::set<std::uint32_t> seen(bins.order.begin(), bins.order.end());
+  const kolsky::core::CellGrid grid = bin_particles(p, 1.5e-4);
+  ASSERT_GE(grid.cell_size(), 1.5e-4);
+  const auto &items = grid.items(), &start = grid.cell_start();
+  ASSERT_EQ(items.size(), p.size());
+  std::set<std::uint32_t> seen(items.begin(), items.end());
   EXPECT_EQ(seen.size(), p.size());
-  for (std::size_t c = 0; c + 1 < bins.start.size(); ++c)
-    for (std::uint32_t k = bins.start[c]; k < bins.start[c + 1]; ++k)
+  double x0 = p.x[0], y0 = p.y[0];
+  for (std::size_t q = 0; q < p.size(); ++q)
+    x0 = std::min(x0, p.x[q]), y0 = std::min(y0, p.y[q]);
+  for (std::size_t c = 0; c + 1 < start.size(); ++c)
+    for (std::uint32_t k = start[c]; k < start[c + 1]; ++k)
       {
-        const std::uint32_t q = bins.order[k];
-        const std::size_t cx = std::min(bins.ncx - 1, std::size_t((p.x[q] - bins.x0) / bins.cell));
-        const std::size_t cy = std::min(bins.ncy - 1, std::size_t((p.y[q] - bins.y0) / bins.cell));
-        EXPECT_EQ(cy * bins.ncx + cx, c);
+        const std::uint32_t q = items[k];
+        const long cx = std::min<long>(grid.nx() - 1, long((p.x[q] - x0) / grid.cell_size()));
+        const long cy = std::min<long>(grid.ny() - 1, long((p.y[q] - y0) / grid.cell_size()));
+        EXPECT_EQ(std::size_t(cy * grid.nx() + cx), c);
       }
 }
 
