@@ -87,13 +87,7 @@ namespace kolsky::fem
     bool forces_fresh = false;
     double dashpot_work = 0.0, external_work = 0.0;
 
-    struct Gauge
-    {
-      std::string name;
-      std::array<double, 2> position;
-      BarDiscretisation::Stencil stencil;
-    };
-    std::vector<Gauge> gauges;
+    std::vector<BarDiscretisation::Stencil> gauges;
 
     BarState(unsigned n_dofs, const FaceTrace (&traces)[2]);
   };

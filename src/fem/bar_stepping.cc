@@ -192,7 +192,6 @@ namespace kolsky::fem
     return mesh_->faces[face];
   }
   unsigned Bar::face_n_nodes(unsigned face) const { return face_trace(face).n_nodes(); }
-  double Bar::face_node_lateral(unsigned face, unsigned k) const { return face_trace(face).node(k).lateral; }
   double Bar::face_node_mass(unsigned face, unsigned k) const
   {
     return mesh_->mass[face_trace(face).node(k).axial_dof];
@@ -207,7 +206,6 @@ namespace kolsky::fem
     return state_->v[face_trace(face).node(k).axial_dof];
   }
   double Bar::face_mean_displacement(unsigned face) const { return face_trace(face).mean(state_->u); }
-  double Bar::face_mean_velocity(unsigned face) const { return face_trace(face).mean(state_->v); }
   void Bar::add_face_force(unsigned face, double lateral, double force)
   {
     const FaceTrace &trace = face_trace(face);
@@ -238,12 +236,10 @@ namespace kolsky::fem
     if (lateral < lo - 1e-12 || lateral > half + 1e-12)
       throw std::invalid_argument("bar '" + name() + "': gauge '" + gname + "' lateral coordinate " +
                                   std::to_string(lateral) + " m lies outside the cross-section");
-    state_->gauges.push_back({gname, {{x, lateral}}, mesh_->locate(x, lateral)});
+    state_->gauges.push_back(mesh_->locate(x, lateral));
     return state_->gauges.size() - 1;
   }
   unsigned Bar::n_gauges() const { return state_->gauges.size(); }
-  const std::string &Bar::gauge_name(unsigned g) const { return state_->gauges.at(g).name; }
-  std::array<double, 2> Bar::gauge_position(unsigned g) const { return state_->gauges.at(g).position; }
 
   namespace
   {
@@ -258,17 +254,17 @@ namespace kolsky::fem
 
   double Bar::gauge_strain(unsigned g) const
   {
-    const auto &st = state_->gauges[g].stencil;
+    const auto &st = state_->gauges[g];
     return gauge_sum(st.dx, st, state_->u);
   }
   double Bar::gauge_displacement(unsigned g) const
   {
-    const auto &st = state_->gauges[g].stencil;
+    const auto &st = state_->gauges[g];
     return gauge_sum(st.value, st, state_->u);
   }
   double Bar::gauge_velocity(unsigned g) const
   {
-    const auto &st = state_->gauges[g].stencil;
+    const auto &st = state_->gauges[g];
     return gauge_sum(st.value, st, state_->v);
   }
 

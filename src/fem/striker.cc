@@ -61,12 +61,6 @@ namespace kolsky::fem
     return striker_.face_mean_displacement(1) - target_.face_mean_displacement(0);
   }
 
-  double StrikerImpact::contact_energy() const
-  {
-    const double d = std::max(0.0, overlap());
-    return 0.5 * k_ * d * d;
-  }
-
   void StrikerImpact::initialize(double t)
   {
     force_ = k_ * std::max(0.0, overlap());

@@ -190,8 +190,6 @@ namespace kolsky::fem
     const FaceTrace &face_trace(unsigned face) const;
     /// Nodes of an end face, ordered by lateral coordinate (one node for fem1d).
     unsigned face_n_nodes(unsigned face) const;
-    /// Lateral coordinate of a face node: y for fem2d, r for axisymmetric, 0 for fem1d (m).
-    double face_node_lateral(unsigned face, unsigned k) const;
     /// The face node's lumped mass (axial component), kg.
     double face_node_mass(unsigned face, unsigned k) const;
     /// The share of the face area a node carries, m² (sums to area()).
@@ -199,9 +197,8 @@ namespace kolsky::fem
     /// Axial displacement of a face node, m, and its axial velocity, m/s.
     double face_node_displacement(unsigned face, unsigned k) const;
     double face_node_velocity(unsigned face, unsigned k) const;
-    /// Area-weighted mean axial displacement / velocity of the face.
+    /// Area-weighted mean axial displacement of the face.
     double face_mean_displacement(unsigned face) const;
-    double face_mean_velocity(unsigned face) const;
     /// Adds an axial force F (N, +x) acting at lateral coordinate `lateral`
     /// (y or r; ignored for fem1d) of the face, distributed to the face nodes
     /// with face_trace(face).shape_values(lateral). It enters the next
@@ -215,11 +212,10 @@ namespace kolsky::fem
 
     // ---------------------------------------------------------------- gauges
     /// A gauge at axial position x and lateral coordinate (y or r); the shape
-    /// function weights are precomputed here. Returns its index.
+    /// function weights are precomputed here. `name` appears in the error
+    /// for a point outside the bar. Returns its index.
     unsigned add_gauge(const std::string &name, double x, double lateral = 0.0);
     unsigned n_gauges() const;
-    const std::string &gauge_name(unsigned g) const;
-    std::array<double, 2> gauge_position(unsigned g) const;
     double gauge_strain(unsigned g) const;       ///< ∂u_x/∂x at the point
     double gauge_displacement(unsigned g) const; ///< u_x at the point, m
     double gauge_velocity(unsigned g) const;     ///< axial velocity at the point, m/s

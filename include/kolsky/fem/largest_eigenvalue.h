@@ -12,7 +12,7 @@ namespace kolsky::fem
 
   /// An estimate of the largest eigenvalue of M⁻¹K (M diagonal, `mass`) over
   /// the dofs that are not `constrained`, that errs on the high side, for the
-  /// stable step 2 / sqrt(λmax) of velocity Verlet (doc/model.md 3.2).
+  /// stable step 2 / sqrt(λmax) of velocity Verlet (doc/model.md 3.1).
   ///
   /// Lanczos on M^-1/2 K M^-1/2 from a fixed random start (so the estimate,
   /// and the step, are the same every run), at most 120 steps, stopping when

@@ -21,7 +21,6 @@ namespace kolsky::fem
     /// element, which adds about one element of compliance.
     StrikerImpact(Bar &striker, Bar &target, double impact_velocity, double stiffness = 0.0);
 
-    double contact_stiffness() const { return k_; }
     /// 2 / sqrt(λmax) of the joined system: max over the two bars plus the
     /// contact spring acting on the face masses (Weyl's bound, errs small).
     double critical_time_step() const;
@@ -33,10 +32,6 @@ namespace kolsky::fem
     /// and force evaluation.
     void step();
     double contact_force() const { return force_; }
-    /// Energy stored in the contact spring, J.
-    double contact_energy() const;
-    Bar &striker() { return striker_; }
-    Bar &target() { return target_; }
 
   private:
     double overlap() const;
