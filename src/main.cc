@@ -25,7 +25,10 @@ namespace
   {
     out << "kolsky " << KOLSKY_VERSION << " (" << KOLSKY_GIT_REVISION << ")\n"
         << "usage:\n"
-        << "  kolsky FILE.prm [--set Sub/Entry=VALUE ...]    run the scene the file names\n"
+        << "  kolsky FILE.prm [--set Sub/Entry=VALUE ...] [--quiet]\n"
+        << "                                                 run the scene the file names; a progress line\n"
+        << "                                                 (phase, simulated time, share done, wall time,\n"
+        << "                                                 time left) goes to stderr unless --quiet\n"
         << "  kolsky --validate FILE.prm [--set ...]         check a parameter file without running it\n"
         << "  kolsky --print-params SCENE                    every parameter of SCENE with its default\n"
         << "  kolsky --list-scenes                           the scenes this executable has\n"
@@ -223,6 +226,8 @@ int main(int argc, char **argv)
     {
       if (args[i] == "--validate")
         invocation.validate_only = true;
+      else if (args[i] == "--quiet")
+        invocation.quiet = true;
       else if (args[i] == "--set")
         {
           if (i + 1 == args.size())

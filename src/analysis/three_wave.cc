@@ -93,123 +93,164 @@ namespace kolsky::analysis
     }
   } // namespace
 
+  namespace
+  {
+    /// The record's sample interval; throws unless it is uniform.
+    double uniform_interval(const GaugeRecord &record)
+    {
+      const std::size_t n = record.time.size();
+      if (n < 8 || record.incident.size() != n || record.transmitted.size() != n)
+        throw std::invalid_argument("the gauge record needs time, incident and transmitted columns of equal length "
+                                    "(at least 8 samples)");
+      const double dt = (record.time.back() - record.time.front()) / double(n - 1);
+      for (std::size_t i = 1; i < n; ++i)
+        if (std::abs(record.time[i] - record.time[i - 1] - dt) > 1e-3 * dt)
+          throw std::invalid_argument("the gauge record is not uniformly sampled (sample " + std::to_string(i) +
+                                      "): resample it first");
+      return dt;
+    }
+
+    struct IncidentFront
+    {
+      double time = 0;    ///< the foot of the front at gauge A [s]
+      double peak = 0;    ///< |incident strain| at its peak
+    };
+
+    /// The incident front: the first sample above the threshold. Before the
+    /// front can have come back from the specimen only the incident wave is
+    /// at gauge A, so its peak is sought there.
+    IncidentFront find_incident_front(const GaugeRecord &record, const ThreeWaveSetup &setup, double travel_a)
+    {
+      const std::size_t n = record.time.size();
+      const double t0 = record.time.front();
+      double peak_in = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (record.time[i] - t0 < 2 * travel_a)
+          peak_in = std::max(peak_in, std::abs(record.incident[i]));
+      const std::size_t quiet = std::max<std::size_t>(2, n / 50);
+      double mean = 0, var = 0;
+      for (std::size_t i = 0; i < quiet; ++i)
+        mean += record.incident[i] / double(quiet);
+      for (std::size_t i = 0; i < quiet; ++i)
+        var += (record.incident[i] - mean) * (record.incident[i] - mean) / double(quiet);
+      const double threshold = std::max(setup.start_fraction * peak_in, 5 * std::sqrt(var));
+      std::size_t front = n;
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::abs(record.incident[i]) > threshold)
+          {
+            front = i;
+            break;
+          }
+      if (front == n || peak_in == 0)
+        throw std::invalid_argument("no incident pulse found at gauge A: the record is flat");
+      // Step back to the foot of the front: the last sample at or below the
+      // noise level before the crossing.
+      while (front > 0 && std::abs(record.incident[front - 1] - mean) > 5 * std::sqrt(var) + 1e-9 * peak_in)
+        --front;
+      return {record.time[front > 0 ? front - 1 : 0], peak_in};
+    }
+
+    /// The three waves shifted to the specimen's faces, the faces' forces,
+    /// the stress and the equilibrium ratios, from the front on.
+    void shift_waves_to_the_faces(const GaugeRecord &record, const ThreeWaveSetup &setup, double dt,
+                                  const IncidentFront &front, ThreeWaveResult &r)
+    {
+      const double t0 = record.time.front(), t_front = front.time;
+      const double ca = setup.incident_bar.wave_speed(), cb = setup.transmitted_bar.wave_speed();
+      const double travel_a = setup.gauge_a_to_specimen / ca, travel_b = setup.gauge_b_to_specimen / cb;
+      const double separation = 2 * travel_a; // incident and reflected parts at gauge A split here
+      const double end = std::min({record.time.back() - t_front - separation, record.time.back() - t_front - travel_a - travel_b,
+                                   setup.specimen_present_until - t_front - travel_a});
+      if (end <= 0)
+        throw std::invalid_argument("the record ends before the reflected and transmitted waves are complete: "
+                                    "record longer, or check the gauge distances");
+      const double ea = setup.incident_bar.youngs_modulus * setup.incident_bar.area;
+      const double eb = setup.transmitted_bar.youngs_modulus * setup.transmitted_bar.area;
+      const double specimen = M_PI * setup.specimen_diameter * setup.specimen_thickness;
+      for (double tau = 0; tau <= end; tau += dt)
+        {
+          const double in = tau < separation ? sample(record.incident, t0, dt, t_front + tau) : 0.0;
+          const double re = sample(record.incident, t0, dt, t_front + separation + tau);
+          const double tr = sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau);
+          const double p1 = -ea * (in + re), p2 = -eb * tr;
+          r.time.push_back(tau);
+          r.incident.push_back(in);
+          r.reflected.push_back(re);
+          r.transmitted.push_back(tr);
+          r.force_incident_face.push_back(p1);
+          r.force_transmitted_face.push_back(p2);
+          r.tensile_stress.push_back(2 * 0.5 * (p1 + p2) / specimen);
+          const double sum = p1 + p2;
+          r.eta.push_back(sum != 0 ? 2 * (p1 - p2) / sum : std::nan(""));
+          r.xi.push_back(r.eta.back() / 4);
+        }
+      r.waves_overlap = std::abs(sample(record.incident, t0, dt, t_front + separation - dt)) > 0.02 * front.peak;
+      if (r.waves_overlap)
+        r.warning = "the incident wave has not ended when its reflection reaches gauge A: the waves overlap, so the "
+                    "reflected wave, P1 and the stress made from them are wrong by the overlap; use a longer bar or "
+                    "a shorter pulse";
+    }
+
+    /// The peak stress, its time and the loading rates; returns the peak's
+    /// sample.
+    std::size_t measure_peak_and_rates(const ThreeWaveSetup &setup, ThreeWaveResult &r)
+    {
+      const auto peak = std::max_element(r.tensile_stress.begin(), r.tensile_stress.end());
+      const std::size_t ip = std::size_t(peak - r.tensile_stress.begin());
+      r.dynamic_tensile_strength = *peak;
+      r.time_of_peak = r.time[ip];
+      std::size_t i10 = ip, i90 = ip;
+      while (i10 > 0 && r.tensile_stress[i10 - 1] >= 0.1 * *peak)
+        --i10;
+      while (i90 > i10 && r.tensile_stress[i90 - 1] >= 0.9 * *peak)
+        --i90;
+      if (i90 < i10 + 2)
+        i90 = std::min(ip + 1, i10 + 2);
+      r.stress_rate_fit = fit_line(r.time, r.tensile_stress, i10, i90 + 1).slope;
+      r.stress_rate_secant = r.time_of_peak > 0 ? *peak / r.time_of_peak : std::nan("");
+      r.strain_rate = r.stress_rate_fit / setup.static_modulus;
+      r.strain_rate_secant = r.stress_rate_secant / setup.static_modulus;
+      // A maximum in the last 2 % of the record is where the record stops, not
+      // where the specimen failed: the strength is then only a lower bound.
+      if (ip + 1 >= r.time.size() || r.time[ip] >= 0.98 * r.time.back())
+        {
+          std::ostringstream rising;
+          rising << "the stress still rises at the end of the analysed record (" << r.time.back() * 1e6
+                 << " us after the front): the peak is a lower bound of the strength; lengthen the record (for a "
+                    "simulation, Integration/Specimen time)";
+          r.warning = r.warning.empty() ? rising.str() : r.warning + "; " + rising.str();
+        }
+      return ip;
+    }
+
+    /// Equilibrium is judged only where the specimen is loaded: near zero
+    /// force the ratio is noise.
+    void find_equilibrium_windows(const ThreeWaveSetup &setup, std::size_t ip, ThreeWaveResult &r)
+    {
+      const double loaded = 0.05 * 0.5 * (r.force_incident_face[ip] + r.force_transmitted_face[ip]);
+      std::vector<bool> mask(r.time.size());
+      for (std::size_t i = 0; i < mask.size(); ++i)
+        mask[i] = 0.5 * (r.force_incident_face[i] + r.force_transmitted_face[i]) > loaded;
+      const double tol = setup.equilibrium_tolerance;
+      std::tie(r.eta_window_start, r.eta_window_end) = window_around(r.time, r.eta, mask, tol, ip);
+      std::tie(r.xi_window_start, r.xi_window_end) = window_around(r.time, r.xi, mask, tol, ip);
+      std::tie(r.eta_longest_start, r.eta_longest_end) = longest_window(r.time, r.eta, mask, tol);
+      std::tie(r.xi_longest_start, r.xi_longest_end) = longest_window(r.time, r.xi, mask, tol);
+    }
+  } // namespace
+
   ThreeWaveResult analyse_three_waves(const GaugeRecord &record, const ThreeWaveSetup &setup)
   {
-    const std::size_t n = record.time.size();
-    if (n < 8 || record.incident.size() != n || record.transmitted.size() != n)
-      throw std::invalid_argument("the gauge record needs time, incident and transmitted columns of equal length "
-                                  "(at least 8 samples)");
-    const double dt = (record.time.back() - record.time.front()) / double(n - 1);
-    for (std::size_t i = 1; i < n; ++i)
-      if (std::abs(record.time[i] - record.time[i - 1] - dt) > 1e-3 * dt)
-        throw std::invalid_argument("the gauge record is not uniformly sampled (sample " + std::to_string(i) +
-                                    "): resample it first");
-    const double t0 = record.time.front();
-    const double ca = setup.incident_bar.wave_speed(), cb = setup.transmitted_bar.wave_speed();
-    const double travel_a = setup.gauge_a_to_specimen / ca, travel_b = setup.gauge_b_to_specimen / cb;
-
-    // The incident front: the first sample above the threshold. Before the
-    // front can have come back from the specimen only the incident wave is
-    // at gauge A, so its peak is sought there.
-    double peak_in = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (record.time[i] - t0 < 2 * travel_a)
-        peak_in = std::max(peak_in, std::abs(record.incident[i]));
-    const std::size_t quiet = std::max<std::size_t>(2, n / 50);
-    double mean = 0, var = 0;
-    for (std::size_t i = 0; i < quiet; ++i)
-      mean += record.incident[i] / double(quiet);
-    for (std::size_t i = 0; i < quiet; ++i)
-      var += (record.incident[i] - mean) * (record.incident[i] - mean) / double(quiet);
-    const double threshold = std::max(setup.start_fraction * peak_in, 5 * std::sqrt(var));
-    std::size_t front = n;
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::abs(record.incident[i]) > threshold)
-        {
-          front = i;
-          break;
-        }
-    if (front == n || peak_in == 0)
-      throw std::invalid_argument("no incident pulse found at gauge A: the record is flat");
-    // Step back to the foot of the front: the last sample at or below the
-    // noise level before the crossing.
-    while (front > 0 && std::abs(record.incident[front - 1] - mean) > 5 * std::sqrt(var) + 1e-9 * peak_in)
-      --front;
-    const double t_front = record.time[front > 0 ? front - 1 : 0];
-
+    const double dt = uniform_interval(record);
+    const double travel_a = setup.gauge_a_to_specimen / setup.incident_bar.wave_speed();
+    const IncidentFront front = find_incident_front(record, setup, travel_a);
     ThreeWaveResult r;
-    r.gauge_a_front_time = t_front;
+    r.gauge_a_front_time = front.time;
     r.incident_impedance = setup.incident_bar.impedance();
     r.transmitted_impedance = setup.transmitted_bar.impedance();
-    const double separation = 2 * travel_a; // incident and reflected parts at gauge A split here
-    const double end = std::min({record.time.back() - t_front - separation, record.time.back() - t_front - travel_a - travel_b,
-                                 setup.specimen_present_until - t_front - travel_a});
-    if (end <= 0)
-      throw std::invalid_argument("the record ends before the reflected and transmitted waves are complete: record "
-                                  "longer, or check the gauge distances");
-    const double ea = setup.incident_bar.youngs_modulus * setup.incident_bar.area;
-    const double eb = setup.transmitted_bar.youngs_modulus * setup.transmitted_bar.area;
-    const double specimen = M_PI * setup.specimen_diameter * setup.specimen_thickness;
-    for (double tau = 0; tau <= end; tau += dt)
-      {
-        const double in = tau < separation ? sample(record.incident, t0, dt, t_front + tau) : 0.0;
-        const double re = sample(record.incident, t0, dt, t_front + separation + tau);
-        const double tr = sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau);
-        const double p1 = -ea * (in + re), p2 = -eb * tr;
-        r.time.push_back(tau);
-        r.incident.push_back(in);
-        r.reflected.push_back(re);
-        r.transmitted.push_back(tr);
-        r.force_incident_face.push_back(p1);
-        r.force_transmitted_face.push_back(p2);
-        r.tensile_stress.push_back(2 * 0.5 * (p1 + p2) / specimen);
-        const double sum = p1 + p2;
-        r.eta.push_back(sum != 0 ? 2 * (p1 - p2) / sum : std::nan(""));
-        r.xi.push_back(r.eta.back() / 4);
-      }
-    r.waves_overlap = std::abs(sample(record.incident, t0, dt, t_front + separation - dt)) > 0.02 * peak_in;
-    if (r.waves_overlap)
-      r.warning = "the incident wave has not ended when its reflection reaches gauge A: the waves overlap, so the "
-                  "reflected wave, P1 and the stress made from them are wrong by the overlap; use a longer bar or "
-                  "a shorter pulse";
-
-    const auto peak = std::max_element(r.tensile_stress.begin(), r.tensile_stress.end());
-    const std::size_t ip = std::size_t(peak - r.tensile_stress.begin());
-    r.dynamic_tensile_strength = *peak;
-    r.time_of_peak = r.time[ip];
-    std::size_t i10 = ip, i90 = ip;
-    while (i10 > 0 && r.tensile_stress[i10 - 1] >= 0.1 * *peak)
-      --i10;
-    while (i90 > i10 && r.tensile_stress[i90 - 1] >= 0.9 * *peak)
-      --i90;
-    if (i90 < i10 + 2)
-      i90 = std::min(ip + 1, i10 + 2);
-    r.stress_rate_fit = fit_line(r.time, r.tensile_stress, i10, i90 + 1).slope;
-    r.stress_rate_secant = r.time_of_peak > 0 ? *peak / r.time_of_peak : std::nan("");
-    r.strain_rate = r.stress_rate_fit / setup.static_modulus;
-    r.strain_rate_secant = r.stress_rate_secant / setup.static_modulus;
-    // A maximum in the last 2 % of the record is where the record stops, not
-    // where the specimen failed: the strength is then only a lower bound.
-    if (ip + 1 >= r.time.size() || r.time[ip] >= 0.98 * r.time.back())
-      {
-        std::ostringstream rising;
-        rising << "the stress still rises at the end of the analysed record (" << r.time.back() * 1e6
-               << " us after the front): the peak is a lower bound of the strength; lengthen the record (for a "
-                  "simulation, Integration/Specimen time)";
-        r.warning = r.warning.empty() ? rising.str() : r.warning + "; " + rising.str();
-      }
-
-    // Equilibrium is judged only where the specimen is loaded: near zero force
-    // the ratio is noise.
-    const double loaded = 0.05 * 0.5 * (r.force_incident_face[ip] + r.force_transmitted_face[ip]);
-    std::vector<bool> mask(r.time.size());
-    for (std::size_t i = 0; i < mask.size(); ++i)
-      mask[i] = 0.5 * (r.force_incident_face[i] + r.force_transmitted_face[i]) > loaded;
-    const double tol = setup.equilibrium_tolerance;
-    std::tie(r.eta_window_start, r.eta_window_end) = window_around(r.time, r.eta, mask, tol, ip);
-    std::tie(r.xi_window_start, r.xi_window_end) = window_around(r.time, r.xi, mask, tol, ip);
-    std::tie(r.eta_longest_start, r.eta_longest_end) = longest_window(r.time, r.eta, mask, tol);
-    std::tie(r.xi_longest_start, r.xi_longest_end) = longest_window(r.time, r.xi, mask, tol);
+    shift_waves_to_the_faces(record, setup, dt, front, r);
+    const std::size_t ip = measure_peak_and_rates(setup, r);
+    find_equilibrium_windows(setup, ip, r);
     return r;
   }
 

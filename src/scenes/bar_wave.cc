@@ -6,6 +6,8 @@
 #include <kolsky/fem/pulse.h>
 #include <kolsky/fem/striker.h>
 #include <kolsky/scenes/bar_wave.h>
+#include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/time_loop.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +22,7 @@ namespace kolsky::scenes
     using dealii::Patterns::Double;
     using dealii::Patterns::Integer;
     using dealii::Patterns::List;
+    using clock_type = std::chrono::steady_clock;
 
     struct SignalErrors
     {
@@ -59,6 +62,8 @@ namespace kolsky::scenes
       return e;
     }
 
+    class BarWaveRun;
+
     class BarWaveScene : public Scene
     {
     public:
@@ -81,7 +86,7 @@ namespace kolsky::scenes
           auto s = prm.subsection("Run");
           prm.declare("End time", "0", Double(0),
                       "Simulated time, s; 0: until the pulse (and a far-end reflection) has passed every gauge.");
-          prm.declare("Time step", "0", Double(0), "dt, s; 0 takes the stable step. A larger one than stable is refused.");
+          declare_time_step(prm);
           prm.declare("Sample every", "1", Integer(1), "Record the gauges every this many steps.");
         }
       }
@@ -135,195 +140,7 @@ namespace kolsky::scenes
         }
       }
 
-      void run(RunContext &context) override
-      {
-        const auto wall_start = std::chrono::steady_clock::now();
-        fem::Bar bar(bar_);
-        const double c0 = bar.c0(), E = bar_.youngs_modulus;
-        const bool striker = shape_ == "striker";
-        std::unique_ptr<fem::Bar> striker_bar;
-        std::unique_ptr<fem::StrikerImpact> impact;
-        if (striker)
-        {
-          fem::BarSettings ss = bar_;
-          ss.name = "striker";
-          ss.model = fem::BarModel::fem1d;
-          ss.cross_section = fem::CrossSection::strip;
-          ss.thickness = bar.area() / bar_.diameter; // same area as the bar
-          ss.length = striker_length_;
-          ss.element_size = bar.cell_size()[0];
-          ss.end_condition[0] = ss.end_condition[1] = fem::EndCondition::free;
-          striker_bar = std::make_unique<fem::Bar>(ss);
-          impact = std::make_unique<fem::StrikerImpact>(*striker_bar, bar, striker_velocity_, contact_stiffness_);
-        }
-        else
-          bar.set_pulse(0, pulse_);
-
-        for (std::size_t g = 0; g < gauge_names_.size(); ++g)
-          bar.add_gauge(gauge_names_[g], gauge_x_[g], gauge_lateral_[g]);
-
-        const double stable = striker ? bar_.safety_factor * impact->critical_time_step() : bar.stable_time_step();
-        const double dt = time_step_ > 0.0 ? time_step_ : stable;
-        try
-        {
-          if (striker)
-            impact->set_time_step(dt);
-          else
-            bar.set_time_step(dt);
-        }
-        catch (const core::InputError &e)
-        {
-          throw core::InputError(time_step_location_ + ": " + e.what());
-        }
-        const double x_max = *std::max_element(gauge_x_.begin(), gauge_x_.end());
-        const bool reflecting = bar_.end_condition[1] != fem::EndCondition::dashpot;
-        const double t_pulse = pulse_->end_time();
-        const double t_end =
-          end_time_ > 0.0 ? end_time_
-                          : t_pulse + (reflecting ? 2.0 * bar_.length - std::min(x_max, bar_.length) : x_max) / c0 +
-                              0.25 * t_pulse + 20e-6;
-        if (striker)
-          impact->initialize(0.0);
-        else
-          bar.initialize(0.0);
-
-        const unsigned ng = bar.n_gauges();
-        std::vector<double> times{0.0};
-        std::vector<std::vector<double>> strain(ng), velocity(ng);
-        for (unsigned g = 0; g < ng; ++g)
-        {
-          strain[g].push_back(bar.gauge_strain(g));
-          velocity[g].push_back(bar.gauge_velocity(g));
-        }
-        io::TimeSeries &energy_series = context.results.create_series(
-          "energy", {{"time", "s"}, {"kinetic", "J"}, {"strain", "J"}, {"dashpot_absorbed", "J"},
-                     {"external_work", "J"}});
-        unsigned long steps = 0;
-        const unsigned long n_steps = (unsigned long)std::ceil(t_end / dt - 1e-9);
-        double input_peak = 0.0;
-        for (; steps < n_steps; ++steps)
-        {
-          if (striker)
-            impact->step();
-          else
-            bar.step();
-          if ((steps + 1) % sample_every_ == 0)
-          {
-            times.push_back(bar.time());
-            for (unsigned g = 0; g < ng; ++g)
-            {
-              strain[g].push_back(bar.gauge_strain(g));
-              velocity[g].push_back(bar.gauge_velocity(g));
-            }
-          }
-          if (steps % 200 == 0)
-          {
-            RunContext::throw_if_stop_requested();
-            const fem::BarEnergy e = bar.energy();
-            energy_series.append({bar.time(), e.kinetic, e.strain, e.dashpot_absorbed, e.external_work});
-            input_peak = std::max(input_peak, e.external_work + (striker ? 0.5 * striker_bar->total_mass() *
-                                                                               striker_velocity_ * striker_velocity_
-                                                                         : 0.0));
-            if (!std::isfinite(e.total()) || e.total() > 10.0 * input_peak + 1e-30)
-              throw core::RunAborted("bar_wave: the energy of the bar grew to " + std::to_string(e.total()) +
-                                     " J at t = " + std::to_string(bar.time()) +
-                                     " s, beyond ten times the work put in; the step is unstable");
-            context.results.flush_if_due();
-          }
-        }
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-
-        // theories: model dispersion and rod theory, with one far-end reflection
-        fem::DispersionRelation rel = fem::DispersionRelation::none;
-        if (bar_.model == fem::BarModel::axisymmetric)
-          rel = fem::DispersionRelation::pochhammer_chree;
-        else if (bar_.model == fem::BarModel::fem2d)
-          rel = fem::DispersionRelation::rayleigh_lamb_plane_stress;
-        const fem::DispersionCurve curve(rel, E, bar_.density, bar_.poisson_ratio, 0.5 * bar_.diameter);
-        const double dts = dt * sample_every_;
-        std::vector<double> source(times.size());
-        for (std::size_t i = 0; i < times.size(); ++i)
-          source[i] = -pulse_->value(times[i]) / E; // strain at x = 0
-        const double reflect_sign = bar_.end_condition[1] == fem::EndCondition::free ? -1.0 : 1.0;
-
-        context.summary.set("bar.model", fem::to_string(bar_.model));
-        context.summary.set("bar.cross_section", bar.cross_section_description());
-        context.summary.set("bar.area_m2", bar.area());
-        context.summary.set("bar.length_m", bar_.length);
-        context.summary.set("bar.diameter_m", bar_.diameter);
-        context.summary.set("bar.element_order", int(bar_.degree));
-        context.summary.set("bar.element_size_m", bar.cell_size()[0]);
-        context.summary.set("bar.cells", int(bar.n_cells()));
-        context.summary.set("bar.stiffness_operator", fem::to_string(bar.stiffness_operator()));
-        context.summary.set("bar.far_end", fem::to_string(bar_.end_condition[1]));
-        context.summary.set("bar.c0_m_per_s", c0);
-        context.summary.set("pulse", striker ? "striker " + std::to_string(striker_length_) + " m at " +
-                                                 std::to_string(striker_velocity_) + " m/s; theory: " +
-                                                 pulse_->describe()
-                                           : pulse_->describe());
-        context.summary.set("theory.model", fem::to_string(rel));
-        context.summary.set("dofs", int(bar.n_dofs()));
-        context.summary.set("dt_s", dt);
-        context.summary.set("stable_dt_s", stable);
-        context.summary.set("steps", std::int64_t(steps));
-        context.summary.set("end_time_s", bar.time());
-        context.summary.set("wall_seconds", wall);
-
-        for (unsigned g = 0; g < ng; ++g)
-        {
-          const double x = gauge_x_[g];
-          std::vector<double> rod(times.size()), model;
-          for (std::size_t i = 0; i < times.size(); ++i)
-          {
-            rod[i] = -pulse_->value(times[i] - x / c0) / E;
-            if (reflecting)
-              rod[i] += reflect_sign * -pulse_->value(times[i] - (2.0 * bar_.length - x) / c0) / E;
-          }
-          if (rel == fem::DispersionRelation::none)
-            model = rod;
-          else
-          {
-            model = fem::propagate(source, dts, x, curve);
-            if (reflecting)
-            {
-              const auto r = fem::propagate(source, dts, 2.0 * bar_.length - x, curve);
-              for (std::size_t i = 0; i < model.size(); ++i)
-                model[i] += reflect_sign * r[i];
-            }
-          }
-          const SignalErrors em = compare(times, strain[g], model), e1 = compare(times, strain[g], rod);
-          io::TimeSeries &series = context.results.create_series(
-            "gauge_" + gauge_names_[g], {{"time", "s"}, {"strain", "1"}, {"stress", "Pa"}, {"velocity", "m/s"},
-                                          {"model_theory_strain", "1"}, {"rod_theory_strain", "1"}});
-          double peak = 0.0;
-          for (std::size_t i = 0; i < times.size(); ++i)
-          {
-            series.append({times[i], strain[g][i], E * strain[g][i], velocity[g][i], model[i], rod[i]});
-            peak = std::max(peak, std::abs(strain[g][i]));
-          }
-          const std::string k = "gauge." + gauge_names_[g] + ".";
-          context.summary.set(k + "x_m", x);
-          context.summary.set(k + "lateral_m", gauge_lateral_[g]);
-          context.summary.set(k + "peak_strain", peak);
-          context.summary.set(k + "peak_stress_Pa", E * peak);
-          context.summary.set(k + "rel_l2_error_vs_model_theory", em.rel_l2);
-          context.summary.set(k + "rel_l2_error_vs_1d_theory", e1.rel_l2);
-          context.summary.set(k + "peak_error_vs_model_theory", em.peak);
-          context.summary.set(k + "peak_error_vs_1d_theory", e1.peak);
-          context.summary.set(k + "arrival_time_error_s", em.arrival);
-          context.summary.set(k + "arrival_time_error_vs_1d_theory_s", e1.arrival);
-        }
-        const fem::BarEnergy e = bar.energy();
-        const double input = striker ? e.external_work : e.external_work;
-        context.summary.set("energy.input_J", input);
-        context.summary.set("energy.kinetic_J", e.kinetic);
-        context.summary.set("energy.strain_J", e.strain);
-        context.summary.set("energy.dashpot_absorbed_J", e.dashpot_absorbed);
-        if (input > 0.0)
-          context.summary.set("energy.balance_error",
-                              std::abs(input - e.total() - e.dashpot_absorbed) / input);
-        context.results.flush();
-      }
+      void run(RunContext &context) override;
 
     private:
       fem::BarSettings bar_;
@@ -335,7 +152,287 @@ namespace kolsky::scenes
       double end_time_ = 0.0, time_step_ = 0.0;
       unsigned sample_every_ = 1;
       std::string time_step_location_;
+
+      friend class BarWaveRun;
     };
+
+    /// One run of the scene: the bar (and striker), the gauges' records, and
+    /// their comparison with the theories of the bar's model.
+    class BarWaveRun
+    {
+    public:
+      BarWaveRun(const BarWaveScene &scene, RunContext &ctx)
+        : s_(scene)
+        , ctx_(ctx)
+      {}
+
+      void build();
+      void choose_time_step();
+      void propagate();
+      void report_bar() const;
+      void compare_gauges_with_theory();
+      void report_energy();
+
+    private:
+      double step();
+      void record_gauges();
+      void guard_energy(double t);
+
+      const BarWaveScene &s_;
+      RunContext &ctx_;
+      clock_type::time_point wall_start_ = clock_type::now();
+      double wall_ = 0;
+      std::unique_ptr<fem::Bar> bar_, striker_bar_;
+      std::unique_ptr<fem::StrikerImpact> impact_;
+      bool striker_ = false;
+      double stable_ = 0, dt_ = 0, t_end_ = 0;
+      io::TimeSeries *energy_series_ = nullptr;
+      std::vector<double> times_;
+      std::vector<std::vector<double>> strain_, velocity_;
+      unsigned long steps_ = 0, n_steps_ = 0;
+      double input_peak_ = 0;
+    };
+
+    void BarWaveScene::run(RunContext &context)
+    {
+      BarWaveRun run(*this, context);
+      run.build();
+      run.choose_time_step();
+      run.propagate();
+      run.report_bar();
+      run.compare_gauges_with_theory();
+      run.report_energy();
+    }
+
+    void BarWaveRun::build()
+    {
+      bar_ = std::make_unique<fem::Bar>(s_.bar_);
+      striker_ = s_.shape_ == "striker";
+      if (striker_)
+        {
+          fem::BarSettings ss = s_.bar_;
+          ss.name = "striker";
+          ss.model = fem::BarModel::fem1d;
+          ss.cross_section = fem::CrossSection::strip;
+          ss.thickness = bar_->area() / s_.bar_.diameter; // same area as the bar
+          ss.length = s_.striker_length_;
+          ss.element_size = bar_->cell_size()[0];
+          ss.end_condition[0] = ss.end_condition[1] = fem::EndCondition::free;
+          striker_bar_ = std::make_unique<fem::Bar>(ss);
+          impact_ = std::make_unique<fem::StrikerImpact>(*striker_bar_, *bar_, s_.striker_velocity_,
+                                                         s_.contact_stiffness_);
+        }
+      else
+        bar_->set_pulse(0, s_.pulse_);
+      for (std::size_t g = 0; g < s_.gauge_names_.size(); ++g)
+        bar_->add_gauge(s_.gauge_names_[g], s_.gauge_x_[g], s_.gauge_lateral_[g]);
+    }
+
+    /// The step, and the end: until the pulse (and a far-end reflection) has
+    /// passed every gauge, unless an end time is set.
+    void BarWaveRun::choose_time_step()
+    {
+      stable_ = striker_ ? s_.bar_.safety_factor * impact_->critical_time_step() : bar_->stable_time_step();
+      dt_ = s_.time_step_ > 0.0 ? s_.time_step_ : stable_;
+      try
+        {
+          if (striker_)
+            impact_->set_time_step(dt_);
+          else
+            bar_->set_time_step(dt_);
+        }
+      catch (const core::InputError &e)
+        {
+          throw core::InputError(s_.time_step_location_ + ": " + e.what());
+        }
+      const double x_max = *std::max_element(s_.gauge_x_.begin(), s_.gauge_x_.end());
+      const bool reflecting = s_.bar_.end_condition[1] != fem::EndCondition::dashpot;
+      const double t_pulse = s_.pulse_->end_time();
+      const double length = s_.bar_.length;
+      t_end_ = s_.end_time_ > 0.0
+                 ? s_.end_time_
+                 : t_pulse + (reflecting ? 2.0 * length - std::min(x_max, length) : x_max) / bar_->c0() +
+                     0.25 * t_pulse + 20e-6;
+      if (striker_)
+        impact_->initialize(0.0);
+      else
+        bar_->initialize(0.0);
+    }
+
+    void BarWaveRun::propagate()
+    {
+      const unsigned ng = bar_->n_gauges();
+      times_ = {0.0};
+      strain_.resize(ng);
+      velocity_.resize(ng);
+      for (unsigned g = 0; g < ng; ++g)
+        {
+          strain_[g].push_back(bar_->gauge_strain(g));
+          velocity_[g].push_back(bar_->gauge_velocity(g));
+        }
+      energy_series_ = &ctx_.results.create_series(
+        "energy", {{"time", "s"}, {"kinetic", "J"}, {"strain", "J"}, {"dashpot_absorbed", "J"},
+                   {"external_work", "J"}});
+      n_steps_ = (unsigned long)std::ceil(t_end_ / dt_ - 1e-9);
+      TimeLoop loop(ctx_, "bar_wave", t_end_);
+      Phase phase;
+      phase.name = striker_ ? "striker and bar" : "pulse in the bar";
+      phase.goes_on = [this](double) { return steps_ < n_steps_; };
+      phase.step = [this] { return step(); };
+      phase.samplers = {every_steps(s_.sample_every_, [this](double) { record_gauges(); }),
+                        // the energy of the first step of every 200
+                        [this](double t) {
+                          if ((steps_ - 1) % 200 == 0)
+                            guard_energy(t);
+                        }};
+      loop.run(phase);
+      wall_ = std::chrono::duration<double>(clock_type::now() - wall_start_).count();
+    }
+
+    double BarWaveRun::step()
+    {
+      if (striker_)
+        impact_->step();
+      else
+        bar_->step();
+      ++steps_;
+      return bar_->time();
+    }
+
+    void BarWaveRun::record_gauges()
+    {
+      times_.push_back(bar_->time());
+      for (unsigned g = 0; g < bar_->n_gauges(); ++g)
+        {
+          strain_[g].push_back(bar_->gauge_strain(g));
+          velocity_[g].push_back(bar_->gauge_velocity(g));
+        }
+    }
+
+    /// The energy series, and a stop when the bar's energy grows beyond ten
+    /// times the work put in (an unstable step).
+    void BarWaveRun::guard_energy(double t)
+    {
+      const fem::BarEnergy e = bar_->energy();
+      energy_series_->append({t, e.kinetic, e.strain, e.dashpot_absorbed, e.external_work});
+      const double v = s_.striker_velocity_;
+      input_peak_ =
+        std::max(input_peak_, e.external_work + (striker_ ? 0.5 * striker_bar_->total_mass() * v * v : 0.0));
+      if (!std::isfinite(e.total()) || e.total() > 10.0 * input_peak_ + 1e-30)
+        throw core::RunAborted("bar_wave: the energy of the bar grew to " + std::to_string(e.total()) +
+                               " J at t = " + std::to_string(t) +
+                               " s, beyond ten times the work put in; the step is unstable");
+      ctx_.results.flush_if_due();
+    }
+
+    void BarWaveRun::report_bar() const
+    {
+      const fem::BarSettings &b = s_.bar_;
+      io::Summary &S = ctx_.summary;
+      S.set("bar.model", fem::to_string(b.model));
+      S.set("bar.cross_section", bar_->cross_section_description());
+      S.set("bar.area_m2", bar_->area());
+      S.set("bar.length_m", b.length);
+      S.set("bar.diameter_m", b.diameter);
+      S.set("bar.element_order", int(b.degree));
+      S.set("bar.element_size_m", bar_->cell_size()[0]);
+      S.set("bar.cells", int(bar_->n_cells()));
+      S.set("bar.stiffness_operator", fem::to_string(bar_->stiffness_operator()));
+      S.set("bar.far_end", fem::to_string(b.end_condition[1]));
+      S.set("bar.c0_m_per_s", bar_->c0());
+      S.set("pulse", striker_ ? "striker " + std::to_string(s_.striker_length_) + " m at " +
+                                  std::to_string(s_.striker_velocity_) + " m/s; theory: " + s_.pulse_->describe()
+                              : s_.pulse_->describe());
+    }
+
+    /// Each gauge's record against the model's dispersion theory and against
+    /// rod theory, with one far-end reflection.
+    void BarWaveRun::compare_gauges_with_theory()
+    {
+      const fem::BarSettings &b = s_.bar_;
+      const double c0 = bar_->c0(), E = b.youngs_modulus;
+      const bool reflecting = b.end_condition[1] != fem::EndCondition::dashpot;
+      fem::DispersionRelation rel = fem::DispersionRelation::none;
+      if (b.model == fem::BarModel::axisymmetric)
+        rel = fem::DispersionRelation::pochhammer_chree;
+      else if (b.model == fem::BarModel::fem2d)
+        rel = fem::DispersionRelation::rayleigh_lamb_plane_stress;
+      const fem::DispersionCurve curve(rel, E, b.density, b.poisson_ratio, 0.5 * b.diameter);
+      const double dts = dt_ * s_.sample_every_;
+      std::vector<double> source(times_.size());
+      for (std::size_t i = 0; i < times_.size(); ++i)
+        source[i] = -s_.pulse_->value(times_[i]) / E; // strain at x = 0
+      const double reflect_sign = b.end_condition[1] == fem::EndCondition::free ? -1.0 : 1.0;
+
+      io::Summary &S = ctx_.summary;
+      S.set("theory.model", fem::to_string(rel));
+      S.set("dofs", int(bar_->n_dofs()));
+      S.set("dt_s", dt_);
+      S.set("stable_dt_s", stable_);
+      S.set("steps", std::int64_t(steps_));
+      S.set("end_time_s", bar_->time());
+      S.set("wall_seconds", wall_);
+
+      for (unsigned g = 0; g < bar_->n_gauges(); ++g)
+        {
+          const double x = s_.gauge_x_[g];
+          std::vector<double> rod(times_.size()), model;
+          for (std::size_t i = 0; i < times_.size(); ++i)
+            {
+              rod[i] = -s_.pulse_->value(times_[i] - x / c0) / E;
+              if (reflecting)
+                rod[i] += reflect_sign * -s_.pulse_->value(times_[i] - (2.0 * b.length - x) / c0) / E;
+            }
+          if (rel == fem::DispersionRelation::none)
+            model = rod;
+          else
+            {
+              model = fem::propagate(source, dts, x, curve);
+              if (reflecting)
+                {
+                  const auto r = fem::propagate(source, dts, 2.0 * b.length - x, curve);
+                  for (std::size_t i = 0; i < model.size(); ++i)
+                    model[i] += reflect_sign * r[i];
+                }
+            }
+          const std::string &name = s_.gauge_names_[g];
+          const SignalErrors em = compare(times_, strain_[g], model), e1 = compare(times_, strain_[g], rod);
+          io::TimeSeries &series = ctx_.results.create_series(
+            "gauge_" + name, {{"time", "s"}, {"strain", "1"}, {"stress", "Pa"}, {"velocity", "m/s"},
+                              {"model_theory_strain", "1"}, {"rod_theory_strain", "1"}});
+          double peak = 0.0;
+          for (std::size_t i = 0; i < times_.size(); ++i)
+            {
+              series.append({times_[i], strain_[g][i], E * strain_[g][i], velocity_[g][i], model[i], rod[i]});
+              peak = std::max(peak, std::abs(strain_[g][i]));
+            }
+          const std::string k = "gauge." + name + ".";
+          S.set(k + "x_m", x);
+          S.set(k + "lateral_m", s_.gauge_lateral_[g]);
+          S.set(k + "peak_strain", peak);
+          S.set(k + "peak_stress_Pa", E * peak);
+          S.set(k + "rel_l2_error_vs_model_theory", em.rel_l2);
+          S.set(k + "rel_l2_error_vs_1d_theory", e1.rel_l2);
+          S.set(k + "peak_error_vs_model_theory", em.peak);
+          S.set(k + "peak_error_vs_1d_theory", e1.peak);
+          S.set(k + "arrival_time_error_s", em.arrival);
+          S.set(k + "arrival_time_error_vs_1d_theory_s", e1.arrival);
+        }
+    }
+
+    void BarWaveRun::report_energy()
+    {
+      const fem::BarEnergy e = bar_->energy();
+      const double input = e.external_work;
+      io::Summary &S = ctx_.summary;
+      S.set("energy.input_J", input);
+      S.set("energy.kinetic_J", e.kinetic);
+      S.set("energy.strain_J", e.strain);
+      S.set("energy.dashpot_absorbed_J", e.dashpot_absorbed);
+      if (input > 0.0)
+        S.set("energy.balance_error", std::abs(input - e.total() - e.dashpot_absorbed) / input);
+      ctx_.results.flush();
+    }
   } // namespace
 
   std::unique_ptr<Scene> make_bar_wave_scene() { return std::make_unique<BarWaveScene>(); }

@@ -2,10 +2,14 @@
 // Brazilian test of the disc (the paper's 13.3 MPa) and the uniaxial
 // compression of a block (its E = 42.3 GPa, nu = 0.21 and 129.6 MPa), the
 // calibration counterparts of the SHPB scene.
+#include <kolsky/analysis/equilibrium.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/measurement.h>
 #include <kolsky/scenes/brazilian.h>
 #include <kolsky/scenes/disc_specimen.h>
+#include <kolsky/scenes/paper.h>
+#include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/time_loop.h>
 
 #include <algorithm>
 #include <chrono>
@@ -69,6 +73,19 @@ namespace kolsky::scenes
       uniaxial   ///< a rectangular block loaded along x
     };
 
+    /// What the parameter file sets.
+    struct PlatenTestSettings
+    {
+      SpecimenSource source;
+      SpecimenRecipe recipe;
+      Platens platens;
+      Integration integration;
+      double max_time = 5e-3, post_peak = 0.8, post_peak_travel = 2e-3;
+      SpecimenGaugePlaces gauges;
+      double sample_interval = 2e-6, equilibrium_tolerance = 0.05;
+      CrackPatternSettings crack_pattern;
+    };
+
     class PlatenTestScene : public Scene
     {
     public:
@@ -76,192 +93,242 @@ namespace kolsky::scenes
         : test_(test)
       {}
 
-      void declare_parameters(core::ParameterSet &prm) const override
-      {
-        SpecimenSource::declare(prm, "build|file", "");
-        SpecimenRecipe::declare(prm);
-        {
-          auto s = prm.subsection("Platens");
-          prm.declare("Velocity", "0.05", Double(0),
-                      "Speed of each platen towards the specimen's centre, m/s (the specimen closes at twice this). "
-                      "Quasi-static when the time to the peak is many P-wave transits of the specimen (about 9 us "
-                      "across 50 mm of granite): the summary's equilibrium factor and kinetic share at the peak say "
-                      "whether it was.");
-          prm.declare("Modulus", "210e9", Double(0), "E of the particle-platen contacts: k_n = 2 t E (PFC rule with L = R), Pa.");
-          prm.declare("Stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-platen contacts.");
-          prm.declare("Friction", "0.3", Double(0),
-                      "Friction coefficient between particles and platens. Dry steel on rock (the paper's platens "
-                      "had no bearing strips) is about 0.2-0.5; with 0 a plain disc sits in neutral equilibrium "
-                      "between the platens and, once a rim particle under one of them breaks, slides sideways "
-                      "instead of seating.");
-        }
-        {
-          auto s = prm.subsection("Integration");
-          prm.declare("Time step", "0", Double(0), "dt, s; 0 takes the stable step. A larger one than stable is refused.");
-          prm.declare("Local damping", "0.7", Double(0, 1),
-                      "PFC local damping alpha: quasi-static loading (PFC's customary 0.7); its work is accounted "
-                      "in the energy balance.");
-          prm.declare("Maximum time", "5e-3", Double(0),
-                      "The run stops here if the specimen has not failed, s (the summary says so: disc_failed, or "
-                      "specimen_failed for a block, = false).");
-          prm.declare("Post-peak fraction", "0.8", Double(0, 1),
-                      "The specimen has failed, and the run ends, when bonds have broken, the platens have closed by "
-                      "'Post-peak travel' since the peak force without passing it, and the force is below this "
-                      "fraction of the peak. A split plain disc keeps some load on its wedged halves.");
-          prm.declare("Post-peak travel", "2e-3", Double(0),
-                      "That closing beyond the peak, as a fraction of D (of the block's length along x). A rim "
-                      "particle crushed out from under a platen drops the force until the platen, closing at its "
-                      "speed, meets the rim beside it, up to (d/2)^2 / D further for particles of diameter d, and "
-                      "the force then climbs past its earlier peak: that was not the disc's failure.");
-          prm.declare("Energy growth limit", "0.05", Double(0),
-                      "Stop with an error when the energy balance residual exceeds this fraction of the input work "
-                      "(a numerical blow-up).");
-        }
-        {
-          auto s = prm.subsection("Gauges");
-          prm.declare("Specimen gauge positions", "0, 0.0125, -0.0125", List(Double()),
-                      "x of the specimen gauges SG1, SG2, ... on the loading axis (specimen centre at 0), m; SG1 "
-                      "gives the specimen's E and nu.");
-          prm.declare("Specimen gauge radius", "2e-3", Double(0), "Radius of each gauge's measurement circle, m.");
-          prm.declare("Sample interval", "2e-6", Double(0),
-                      "Interval of the time series (platen forces, energies, cracks, gauges), s.");
-          prm.declare("Equilibrium tolerance", "0.05", Double(0),
-                      "The elastic fit uses samples where the platen forces agree, |eta| = |2 (P1 - P2) / (P1 + "
-                      "P2)| within this.");
-        }
-        CrackPatternSettings::declare(prm);
-      }
-
-      void parse_parameters(const core::ParameterSet &prm) override
-      {
-        bool built = true;
-        {
-          auto s = prm.subsection("Specimen source");
-          built = prm.get("Source") == "build";
-        }
-        if (built)
-          {
-            auto s = prm.subsection("Specimen");
-            if (test_ == PlatenTest::uniaxial)
-              prm.require(prm.get("Shape") == "rectangle", "Shape",
-                          "expected Shape = rectangle: the uniaxial_compression scene loads a block along x "
-                          "(Width its length, Height its breadth); a disc's test is Scene = brazilian");
-            else
-              prm.require(prm.get("Shape") == "disc", "Shape",
-                          "expected Shape = disc: the brazilian scene loads a disc across its diameter; a block's "
-                          "test is Scene = uniaxial_compression");
-          }
-        source_.parse(prm, recipe_);
-        {
-          auto s = prm.subsection("Platens");
-          velocity_ = prm.get_positive("Velocity");
-          modulus_ = prm.get_positive("Modulus");
-          ratio_ = prm.get_positive("Stiffness ratio");
-          friction_ = prm.get_double("Friction");
-        }
-        {
-          auto s = prm.subsection("Integration");
-          dt_requested_ = prm.get_double("Time step");
-          damping_ = prm.get_double("Local damping");
-          max_time_ = prm.get_positive("Maximum time");
-          post_peak_ = prm.get_positive("Post-peak fraction");
-          post_peak_travel_ = prm.get_double("Post-peak travel");
-          energy_limit_ = prm.get_positive("Energy growth limit");
-        }
-        {
-          auto s = prm.subsection("Gauges");
-          gauge_positions_ = prm.get_double_list("Specimen gauge positions");
-          gauge_radius_ = prm.get_positive("Specimen gauge radius");
-          sample_interval_ = prm.get_positive("Sample interval");
-          equilibrium_tolerance_ = prm.get_positive("Equilibrium tolerance");
-        }
-        crack_pattern_.parse(prm);
-      }
-
+      void declare_parameters(core::ParameterSet &prm) const override;
+      void parse_parameters(const core::ParameterSet &prm) override;
       void run(RunContext &ctx) override;
 
     private:
       PlatenTest test_;
-      SpecimenSource source_;
-      SpecimenRecipe recipe_;
-      double velocity_ = 0.05, modulus_ = 210e9, ratio_ = 2.5, friction_ = 0.3;
-      double dt_requested_ = 0, damping_ = 0.7, max_time_ = 5e-3, post_peak_ = 0.8, post_peak_travel_ = 2e-3, energy_limit_ = 0.05;
-      std::vector<double> gauge_positions_;
-      double gauge_radius_ = 2e-3, sample_interval_ = 2e-6, equilibrium_tolerance_ = 0.05;
-      CrackPatternSettings crack_pattern_;
+      PlatenTestSettings s_;
+    };
+
+    void PlatenTestScene::declare_parameters(core::ParameterSet &prm) const
+    {
+      SpecimenSource::declare(prm, "build|file", "");
+      SpecimenRecipe::declare(prm);
+      Platens::declare(prm);
+      {
+        auto s = prm.subsection("Integration");
+        Integration::declare(prm, {"", "0.7",
+                                   "PFC local damping alpha: quasi-static loading (PFC's customary 0.7); its work "
+                                   "is accounted in the energy balance.",
+                                   true});
+        prm.declare("Maximum time", "5e-3", Double(0),
+                    "The run stops here if the specimen has not failed, s (the summary says so: disc_failed, or "
+                    "specimen_failed for a block, = false).");
+        prm.declare("Post-peak fraction", "0.8", Double(0, 1),
+                    "The specimen has failed, and the run ends, when bonds have broken, the platens have closed by "
+                    "'Post-peak travel' since the peak force without passing it, and the force is below this "
+                    "fraction of the peak. A split plain disc keeps some load on its wedged halves.");
+        prm.declare("Post-peak travel", "2e-3", Double(0),
+                    "That closing beyond the peak, as a fraction of D (of the block's length along x). A rim "
+                    "particle crushed out from under a platen drops the force until the platen, closing at its "
+                    "speed, meets the rim beside it, up to (d/2)^2 / D further for particles of diameter d, and "
+                    "the force then climbs past its earlier peak: that was not the disc's failure.");
+      }
+      {
+        auto s = prm.subsection("Gauges");
+        SpecimenGaugePlaces::declare(prm);
+        prm.declare("Sample interval", "2e-6", Double(0),
+                    "Interval of the time series (platen forces, energies, cracks, gauges), s.");
+        prm.declare("Equilibrium tolerance", "0.05", Double(0),
+                    "The elastic fit uses samples where the platen forces agree, |eta| = |2 (P1 - P2) / (P1 + "
+                    "P2)| within this.");
+      }
+      CrackPatternSettings::declare(prm);
+    }
+
+    void PlatenTestScene::parse_parameters(const core::ParameterSet &prm)
+    {
+      bool built = true;
+      {
+        auto s = prm.subsection("Specimen source");
+        built = prm.get("Source") == "build";
+      }
+      if (built)
+        {
+          auto s = prm.subsection("Specimen");
+          if (test_ == PlatenTest::uniaxial)
+            prm.require(prm.get("Shape") == "rectangle", "Shape",
+                        "expected Shape = rectangle: the uniaxial_compression scene loads a block along x "
+                        "(Width its length, Height its breadth); a disc's test is Scene = brazilian");
+          else
+            prm.require(prm.get("Shape") == "disc", "Shape",
+                        "expected Shape = disc: the brazilian scene loads a disc across its diameter; a block's "
+                        "test is Scene = uniaxial_compression");
+        }
+      s_.source.parse(prm, s_.recipe);
+      s_.platens.parse(prm);
+      {
+        auto s = prm.subsection("Integration");
+        s_.integration.parse(prm);
+        s_.max_time = prm.get_positive("Maximum time");
+        s_.post_peak = prm.get_positive("Post-peak fraction");
+        s_.post_peak_travel = prm.get_double("Post-peak travel");
+      }
+      {
+        auto s = prm.subsection("Gauges");
+        s_.gauges.parse(prm);
+        s_.sample_interval = prm.get_positive("Sample interval");
+        s_.equilibrium_tolerance = prm.get_positive("Equilibrium tolerance");
+      }
+      s_.crack_pattern.parse(prm);
+    }
+
+    /// One run of a platen test: the parts it builds and the records it
+    /// keeps, filled in by the named steps that PlatenTestScene::run calls.
+    class PlatenTestRun
+    {
+    public:
+      PlatenTestRun(PlatenTest test, PlatenTestSettings &settings, RunContext &ctx)
+        : s_(settings)
+        , ctx_(ctx)
+        , S(ctx.summary)
+        , uniaxial_(test == PlatenTest::uniaxial)
+        , scene_(uniaxial_ ? "uniaxial_compression" : "brazilian")
+      {}
+
+      void build_specimen();
+      void place_platens_and_gauges();
+      void choose_time_step();
+      void open_series();
+      void load();
+      void report_strength();
+      void report_cracks();
+      void report_elasticity();
+      void report();
+
+    private:
+      std::size_t add_platen(double x, double direction, const std::string &name);
+      double step();
+      void record(double t);
+
+      PlatenTestSettings &s_;
+      RunContext &ctx_;
+      io::Summary &S;
+      const bool uniaxial_;
+      const std::string scene_;
+
+      clock_type::time_point build_start_, analysis_start_;
+      double build_seconds_ = 0, loop_seconds_ = 0;
+
+      DiscSpecimen disc_;
+      dem::Model *model_ = nullptr;
+      double length_ = 0;
+      GaugeStressState gauge_state_;
+      double post_peak_closing_ = 0;
+      std::size_t left_ = 0, right_ = 0;
+      std::vector<dem::StrainGauge> gauges_;
+      double dt_ = 0;
+      io::TimeSeries *series_ = nullptr;
+
+      // the state after the last step
+      double f_left_ = 0, f_right_ = 0, sigma_ = 0;
+      bool failed_ = false;
+      // samples kept for the analysis after the run
+      std::vector<double> time_, force_left_, force_right_, kinetic_share_;
+      std::vector<std::vector<double>> eps_xx_, eps_yy_;
+      double peak_ = 0, peak_time_ = 0, peak_left_ = 0, peak_right_ = 0;
+      std::size_t shear_ = 0, cracks_seen_ = 0;
+      CrackReport cracks_;
+      analysis::DiscElasticity fit_;
     };
 
     void PlatenTestScene::run(RunContext &ctx)
     {
-      io::Summary &S = ctx.summary;
-      const bool uniaxial = test_ == PlatenTest::uniaxial;
-      const std::string scene = uniaxial ? "uniaxial_compression" : "brazilian";
-      const auto build_start = clock_type::now();
+      PlatenTestRun run(test_, s_, ctx);
+      run.build_specimen();
+      run.place_platens_and_gauges();
+      run.choose_time_step();
+      run.open_series();
+      run.load();
+      run.report_strength();
+      run.report_cracks();
+      run.report_elasticity();
+      run.report();
+    }
+
+    void PlatenTestRun::build_specimen()
+    {
+      build_start_ = clock_type::now();
       dem::ModelOptions options;
-      options.threads = ctx.threads;
-      options.local_damping = damping_;
+      options.threads = ctx_.threads;
+      options.local_damping = s_.integration.local_damping;
       options.loading_axis = 0.0; // platens load along x, as the SHPB's bars do
-      DiscSpecimen disc = make_disc_specimen(ctx, source_, recipe_, options);
-      if (disc.rectangle != uniaxial)
-        throw core::InputError(source_.file + ": the specimen file holds a " +
-                               (disc.rectangle ? "rectangular block" : "disc") + "; the " + scene +
-                               " scene loads a " + (uniaxial ? "block" : "disc"));
-      dem::Model &model = *disc.model;
-      const double thickness = model.thickness(), diameter = disc.diameter;
-      const double length = disc.x_max - disc.x_min, breadth = disc.y_max - disc.y_min;
+      disc_ = make_disc_specimen(ctx_, s_.source, s_.recipe, options);
+      if (disc_.rectangle != uniaxial_)
+        throw core::InputError(s_.source.file + ": the specimen file holds a " +
+                               (disc_.rectangle ? "rectangular block" : "disc") + "; the " + scene_ +
+                               " scene loads a " + (uniaxial_ ? "block" : "disc"));
+      model_ = disc_.model.get();
+      const double thickness = model_->thickness(), diameter = disc_.diameter;
+      length_ = disc_.x_max - disc_.x_min;
+      const double breadth = disc_.y_max - disc_.y_min;
       // The reported stress, 2 P / (pi D t) across the disc and P / (H t) along
       // the block, is the one the gauges' static solution is written in.
-      const GaugeStressState gauge_state =
-        uniaxial ? block_gauge_stress(gauge_positions_, gauge_radius_, length, breadth, thickness)
-                 : disc_gauge_stress(gauge_positions_, gauge_radius_, diameter, thickness, source_.flattening_deg);
-      const double stress_per_force_sum = gauge_state.stress_per_force_sum;
-      const double post_peak_closing = post_peak_travel_ * (uniaxial ? length : diameter);
+      gauge_state_ =
+        uniaxial_ ? block_gauge_stress(s_.gauges.positions, s_.gauges.radius, length_, breadth, thickness)
+                  : disc_gauge_stress(s_.gauges.positions, s_.gauges.radius, diameter, thickness,
+                                      s_.source.flattening_deg);
+      post_peak_closing_ = s_.post_peak_travel * (uniaxial_ ? length_ : diameter);
+    }
 
-      auto platen = [&](double x, double direction, const std::string &name) {
-        dem::WallSpec w;
-        const double half_length = 0.6 * (disc.y_max - disc.y_min);
-        w.a = {x, disc.centre().y - half_length};
-        w.b = {x, disc.centre().y + half_length};
-        w.modulus = modulus_;
-        w.stiffness_ratio = ratio_;
-        w.friction = friction_;
-        w.name = name;
-        const std::size_t id = model.add_wall(w);
-        model.set_wall_velocity(id, {direction * velocity_, 0.0});
-        return id;
-      };
+    std::size_t PlatenTestRun::add_platen(double x, double direction, const std::string &name)
+    {
+      dem::WallSpec w;
+      const double half_length = 0.6 * (disc_.y_max - disc_.y_min);
+      w.a = {x, disc_.centre().y - half_length};
+      w.b = {x, disc_.centre().y + half_length};
+      w.modulus = s_.platens.modulus;
+      w.stiffness_ratio = s_.platens.stiffness_ratio;
+      w.friction = s_.platens.friction;
+      w.name = name;
+      const std::size_t id = model_->add_wall(w);
+      model_->set_wall_velocity(id, {direction * s_.platens.velocity, 0.0});
+      return id;
+    }
+
+    void PlatenTestRun::place_platens_and_gauges()
+    {
       // The platens touch the outermost particles with no overlap.
-      const std::size_t left = platen(disc.x_min, +1, "left platen");
-      const std::size_t right = platen(disc.x_max, -1, "right platen");
-      std::vector<dem::StrainGauge> gauges;
-      for (const double x : gauge_positions_)
-        gauges.emplace_back(model, dem::Vec2{disc.centre().x + x, disc.centre().y}, gauge_radius_);
+      left_ = add_platen(disc_.x_min, +1, "left platen");
+      right_ = add_platen(disc_.x_max, -1, "right platen");
+      for (const double x : s_.gauges.positions)
+        gauges_.emplace_back(*model_, dem::Vec2{disc_.centre().x + x, disc_.centre().y}, s_.gauges.radius);
+    }
 
+    void PlatenTestRun::choose_time_step()
+    {
+      dem::Model &model = *model_;
       const double stable = model.stable_time_step();
-      double dt = stable;
-      if (dt_requested_ > 0)
+      dt_ = stable;
+      if (s_.integration.time_step > 0)
         {
-          model.check_time_step(dt_requested_, "time step (Integration/Time step)");
-          dt = dt_requested_;
+          model.check_time_step(s_.integration.time_step, "time step (Integration/Time step)");
+          dt_ = s_.integration.time_step;
         }
       model.compute_forces();
       model.reset_energy_account();
-      const double build_seconds = std::chrono::duration<double>(clock_type::now() - build_start).count();
-      S.set("platens.velocity_m_per_s", velocity_);
-      S.set("platens.friction", friction_);
-      S.set("integration.local_damping", damping_);
-      S.set("time_step.s", dt);
+      build_seconds_ = std::chrono::duration<double>(clock_type::now() - build_start_).count();
+      const double damping = s_.integration.local_damping;
+      S.set("platens.velocity_m_per_s", s_.platens.velocity);
+      S.set("platens.friction", s_.platens.friction);
+      S.set("integration.local_damping", damping);
+      S.set("time_step.s", dt_);
       S.set("time_step.stable_s", stable);
       S.set("time_step.limited_by", model.stable_time_step_limiter());
-      std::cout << scene << ": " << model.particles().size() << " particles in " << disc.grains
-                << " grains; step " << dt << " s; platens at " << velocity_ << " m/s each, local damping "
-                << damping_ << std::endl;
+      std::cout << scene_ << ": " << model.particles().size() << " particles in " << disc_.grains
+                << " grains; step " << dt_ << " s; platens at " << s_.platens.velocity
+                << " m/s each, local damping " << damping << std::endl;
+    }
 
+    void PlatenTestRun::open_series()
+    {
       std::vector<io::TimeSeries::Column> columns{{"time", "s"},
                                                   {"platen_displacement", "m"},
                                                   {"force_left", "N"},
                                                   {"force_right", "N"},
-                                                  {uniaxial ? "compressive_stress" : "tensile_stress", "Pa"},
+                                                  {uniaxial_ ? "compressive_stress" : "tensile_stress", "Pa"},
                                                   {"kinetic", "J"},
                                                   {"strain", "J"},
                                                   {"slip_work", "J"},
@@ -271,163 +338,172 @@ namespace kolsky::scenes
                                                   {"energy_residual", "J"},
                                                   {"cracks_tension", "1"},
                                                   {"cracks_shear", "1"}};
-      for (std::size_t g = 0; g < gauges.size(); ++g)
+      for (std::size_t g = 0; g < gauges_.size(); ++g)
         {
           columns.push_back({"SG" + std::to_string(g + 1) + "_eps_xx", "1"});
           columns.push_back({"SG" + std::to_string(g + 1) + "_eps_yy", "1"});
         }
-      auto &series = ctx.results.create_series(scene, columns);
+      series_ = &ctx_.results.create_series(scene_, columns);
+      eps_xx_.resize(gauges_.size());
+      eps_yy_.resize(gauges_.size());
+    }
 
-      // Samples kept for the analysis after the run.
-      std::vector<double> time, force_left, force_right, kinetic_share;
-      std::vector<std::vector<double>> eps_xx(gauges.size()), eps_yy(gauges.size());
-      double peak = 0, peak_time = 0, peak_left = 0, peak_right = 0;
-      std::size_t shear = 0, cracks_seen = 0;
-      bool disc_failed = false;
-      double next_sample = 0;
+    /// The platens close until the specimen fails (past its peak by the
+    /// post-peak travel and below the post-peak fraction, with bonds broken)
+    /// or the maximum time; a row of the series at every sample interval and
+    /// at failure.
+    void PlatenTestRun::load()
+    {
       const auto loop_start = clock_type::now();
-      try
-        {
-          while (model.time() < max_time_)
-            {
-              RunContext::throw_if_stop_requested();
-              model.step(dt);
-              const double f_left = -model.wall_force(left).x, f_right = model.wall_force(right).x;
-              const double sigma = (f_left + f_right) * stress_per_force_sum;
-              if (sigma > peak)
-                peak = sigma, peak_time = model.time(), peak_left = f_left, peak_right = f_right;
-              const bool failed = !model.cracks().empty() && sigma < post_peak_ * peak &&
-                                  2 * velocity_ * (model.time() - peak_time) >= post_peak_closing;
-              if (model.time() >= next_sample || failed)
-                {
-                  next_sample += sample_interval_;
-                  const auto e = model.energies();
-                  const double residual = e.residual();
-                  check_dem_state(e, std::isfinite(sigma), energy_limit_, model.time());
-                  const auto &cracks = model.cracks();
-                  for (; cracks_seen < cracks.size(); ++cracks_seen)
-                    shear += cracks[cracks_seen].shear;
-                  const double kinetic = e.kinetic_translational + e.kinetic_rotational;
-                  std::vector<double> row{model.time(),
-                                          2 * velocity_ * model.time(),
-                                          f_left,
-                                          f_right,
-                                          sigma,
-                                          kinetic,
-                                          e.strain_linear + e.strain_bond,
-                                          e.slip_work,
-                                          e.local_damping_work + e.viscous_damping_work,
-                                          e.broken_bond_energy,
-                                          e.input_work(),
-                                          residual,
-                                          double(cracks.size() - shear),
-                                          double(shear)};
-                  time.push_back(model.time());
-                  force_left.push_back(f_left);
-                  force_right.push_back(f_right);
-                  kinetic_share.push_back(e.input_work() > 0 ? kinetic / e.input_work() : 0.0);
-                  for (std::size_t g = 0; g < gauges.size(); ++g)
-                    {
-                      const auto eps = gauges[g].strain(model);
-                      eps_xx[g].push_back(eps[0]);
-                      eps_yy[g].push_back(eps[1]);
-                      row.push_back(eps[0]);
-                      row.push_back(eps[1]);
-                    }
-                  series.append(row);
-                  ctx.results.flush_if_due();
-                }
-              if (failed)
-                {
-                  disc_failed = true;
-                  break;
-                }
-            }
-        }
-      catch (const core::RunAborted &)
-        {
-          model.write_cracks(ctx.results); // the cracks so far, beside the flushed series
-          throw;
-        }
-      const double loop_seconds = std::chrono::duration<double>(clock_type::now() - loop_start).count();
-      const auto analysis_start = clock_type::now();
-      S.set(uniaxial ? "specimen_failed" : "disc_failed", disc_failed);
-      S.set("time.end_s", model.time());
+      TimeLoop loop(ctx_, scene_, s_.max_time, model_->time());
+      Phase closing;
+      closing.name = "platens closing";
+      closing.goes_on = [this](double t) { return !failed_ && t < s_.max_time; };
+      closing.step = [this] { return step(); };
+      closing.samplers = {
+        every_interval(0.0, s_.sample_interval, [this](double t) { record(t); }, [this] { return failed_; })};
+      closing.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
+      loop.run(closing);
+      loop_seconds_ = std::chrono::duration<double>(clock_type::now() - loop_start).count();
+      analysis_start_ = clock_type::now();
+      S.set(uniaxial_ ? "specimen_failed" : "disc_failed", failed_);
+      S.set("time.end_s", model_->time());
+    }
 
-      // ---- the strength and how static the loading was ------------------
-      S.set(uniaxial ? "uniaxial_compressive_strength_Pa" : "static_tensile_strength_Pa", peak);
-      S.set("time_of_peak_s", peak_time);
-      S.set("peak_force_N", 0.5 * (peak_left + peak_right));
-      S.set("platen_displacement_at_peak_m", 2 * velocity_ * peak_time);
+    double PlatenTestRun::step()
+    {
+      dem::Model &model = *model_;
+      model.step(dt_);
+      f_left_ = -model.wall_force(left_).x, f_right_ = model.wall_force(right_).x;
+      sigma_ = (f_left_ + f_right_) * gauge_state_.stress_per_force_sum;
+      if (sigma_ > peak_)
+        peak_ = sigma_, peak_time_ = model.time(), peak_left_ = f_left_, peak_right_ = f_right_;
+      failed_ = !model.cracks().empty() && sigma_ < s_.post_peak * peak_ &&
+                2 * s_.platens.velocity * (model.time() - peak_time_) >= post_peak_closing_;
+      return model.time();
+    }
+
+    void PlatenTestRun::record(double t)
+    {
+      dem::Model &model = *model_;
+      const auto e = model.energies();
+      const double residual = e.residual();
+      check_dem_state(e, std::isfinite(sigma_), s_.integration.energy_growth_limit, t);
+      const auto &cracks = model.cracks();
+      for (; cracks_seen_ < cracks.size(); ++cracks_seen_)
+        shear_ += cracks[cracks_seen_].shear;
+      const double kinetic = e.kinetic_translational + e.kinetic_rotational;
+      std::vector<double> row{t,
+                              2 * s_.platens.velocity * t,
+                              f_left_,
+                              f_right_,
+                              sigma_,
+                              kinetic,
+                              e.strain_linear + e.strain_bond,
+                              e.slip_work,
+                              e.local_damping_work + e.viscous_damping_work,
+                              e.broken_bond_energy,
+                              e.input_work(),
+                              residual,
+                              double(cracks.size() - shear_),
+                              double(shear_)};
+      time_.push_back(t);
+      force_left_.push_back(f_left_);
+      force_right_.push_back(f_right_);
+      kinetic_share_.push_back(e.input_work() > 0 ? kinetic / e.input_work() : 0.0);
+      for (std::size_t g = 0; g < gauges_.size(); ++g)
+        {
+          const auto eps = gauges_[g].strain(model);
+          eps_xx_[g].push_back(eps[0]);
+          eps_yy_[g].push_back(eps[1]);
+          row.push_back(eps[0]);
+          row.push_back(eps[1]);
+        }
+      series_->append(row);
+      ctx_.results.flush_if_due();
+    }
+
+    /// The strength and how static the loading was.
+    void PlatenTestRun::report_strength()
+    {
+      S.set(uniaxial_ ? "uniaxial_compressive_strength_Pa" : "static_tensile_strength_Pa", peak_);
+      S.set("time_of_peak_s", peak_time_);
+      S.set("peak_force_N", 0.5 * (peak_left_ + peak_right_));
+      S.set("platen_displacement_at_peak_m", 2 * s_.platens.velocity * peak_time_);
       S.set("quasi_static.equilibrium_factor_at_peak",
-            peak > 0 ? 2 * (peak_left - peak_right) / (peak_left + peak_right) : std::nan(""));
-      {
-        // the kinetic share of the input work at the sample nearest the peak
-        std::size_t at = 0;
-        for (std::size_t i = 0; i < time.size(); ++i)
-          if (std::abs(time[i] - peak_time) < std::abs(time[at] - peak_time))
-            at = i;
-        S.set("quasi_static.kinetic_share_of_input_work_at_peak", time.empty() ? std::nan("") : kinetic_share[at]);
-      }
+            peak_ > 0 ? 2 * (peak_left_ - peak_right_) / (peak_left_ + peak_right_) : std::nan(""));
+      // the kinetic share of the input work at the sample nearest the peak
+      std::size_t at = 0;
+      for (std::size_t i = 0; i < time_.size(); ++i)
+        if (std::abs(time_[i] - peak_time_) < std::abs(time_[at] - peak_time_))
+          at = i;
+      S.set("quasi_static.kinetic_share_of_input_work_at_peak", time_.empty() ? std::nan("") : kinetic_share_[at]);
+    }
 
-      const auto cracks = report_cracks_and_fragments(ctx, model, disc, crack_pattern_, 0.0, model.time(),
-                                                      sample_interval_);
-      {
-        // The paper's static pattern: tensile cracks within 30 degrees of the axis.
-        const auto &hist = cracks.tension_orientation_histogram;
-        const double tension = std::accumulate(hist.begin(), hist.end(), 0.0);
-        const double near_axis = hist[0] + hist[1] + hist[2] + hist[15] + hist[16] + hist[17];
-        S.set("cracks.tension_within_30deg_of_axis_share", tension > 0 ? near_axis / tension : std::nan(""));
-      }
+    void PlatenTestRun::report_cracks()
+    {
+      cracks_ = report_cracks_and_fragments(ctx_, *model_, disc_, s_.crack_pattern, 0.0, model_->time(),
+                                            s_.sample_interval);
+      // The paper's static pattern: tensile cracks within 30 degrees of the axis.
+      const auto &hist = cracks_.tension_orientation_histogram;
+      const double tension = std::accumulate(hist.begin(), hist.end(), 0.0);
+      const double near_axis = hist[0] + hist[1] + hist[2] + hist[15] + hist[16] + hist[17];
+      S.set("cracks.tension_within_30deg_of_axis_share", tension > 0 ? near_axis / tension : std::nan(""));
+    }
 
-      // ---- E and nu from each gauge --------------------------------------
-      // The disc: the loading before the splitting crack starts and before
-      // the peak, above 10 % of the peak. The block: from 10 % to 50 % of the
-      // peak, where rock's E is customarily taken (its cracks start earlier
-      // than a disc's split). Both where the platen forces agree.
-      std::vector<std::size_t> window;
-      const double top = uniaxial ? 0.5 * peak : peak;
-      const double until = uniaxial ? peak_time : std::min(peak_time, cracks.splitting_initiation_time);
-      for (std::size_t i = 0; i < time.size(); ++i)
-        {
-          const double sum = force_left[i] + force_right[i];
-          const double sigma = sum * stress_per_force_sum;
-          if (time[i] <= until && sigma >= 0.1 * peak && sigma <= top &&
-              std::abs(2 * (force_left[i] - force_right[i]) / sum) <= equilibrium_tolerance_)
-            window.push_back(i);
-        }
-      const auto fit = report_gauge_elasticity(S, gauge_state, window, force_left, force_right, eps_xx, eps_yy);
-      if (uniaxial)
-        report_platen_modulus(S, window, time, force_left, force_right, 2 * velocity_, length, stress_per_force_sum);
+    /// E and nu from each gauge. The disc: the loading before the splitting
+    /// crack starts and before the peak, above 10 % of the peak. The block:
+    /// from 10 % to 50 % of the peak, where rock's E is customarily taken
+    /// (its cracks start earlier than a disc's split). Both where the platen
+    /// forces agree.
+    void PlatenTestRun::report_elasticity()
+    {
+      analysis::EquilibriumLimits limits;
+      limits.tolerance = s_.equilibrium_tolerance;
+      limits.until = uniaxial_ ? peak_time_ : std::min(peak_time_, cracks_.splitting_initiation_time);
+      limits.scale = gauge_state_.stress_per_force_sum;
+      limits.low = 0.1 * peak_;
+      limits.high = uniaxial_ ? 0.5 * peak_ : peak_;
+      const auto window = analysis::equilibrium_samples(time_, force_left_, force_right_, limits);
+      fit_ = report_gauge_elasticity(S, gauge_state_, window, force_left_, force_right_, eps_xx_, eps_yy_);
+      if (uniaxial_)
+        report_platen_modulus(S, window, time_, force_left_, force_right_, 2 * s_.platens.velocity, length_,
+                              gauge_state_.stress_per_force_sum);
+      report_energies(S, model_->energies());
+    }
 
-      report_energies(S, model.energies());
-
-      // ---- beside the paper (SPEC 5) --------------------------------------
-      if (uniaxial)
-        S.set("paper_static.uniaxial_compressive_strength_Pa", 129.6e6);
-      else
-        S.set("paper_static.tensile_strength_Pa", 13.3e6);
-      S.set("paper_static.elastic_modulus_Pa", 42.3e9);
-      S.set("paper_static.poisson_ratio", 0.21);
-      S.set("paper_static.ig_tension_share", 0.72);
-      S.set("paper_static.tg_tension_share", 0.25);
-      S.set("paper_static.d50_m3", 104.4e-9);
-      S.set("wall_time_s.specimen_build", build_seconds);
-      S.set("wall_time_s.dem", loop_seconds);
-      S.set("wall_time_s.analysis", std::chrono::duration<double>(clock_type::now() - analysis_start).count());
-      if (!disc_failed)
-        std::cout << scene << ": warning: the specimen had not failed by Integration/Maximum time ("
-                  << max_time_ * 1e6 << " us): the strength below is the largest stress so far; raise the "
+    /// The paper's static figures beside the run (doc/model.md 5), the wall
+    /// times, and the console lines.
+    void PlatenTestRun::report()
+    {
+      namespace paper_static = paper::static_tests;
+      const double paper_strength =
+        uniaxial_ ? paper_static::uniaxial_compressive_strength : paper_static::tensile_strength;
+      S.set(uniaxial_ ? "paper_static.uniaxial_compressive_strength_Pa" : "paper_static.tensile_strength_Pa",
+            paper_strength);
+      S.set("paper_static.elastic_modulus_Pa", paper_static::elastic_modulus);
+      S.set("paper_static.poisson_ratio", paper_static::poisson_ratio);
+      S.set("paper_static.ig_tension_share", paper_static::ig_tension_share);
+      S.set("paper_static.tg_tension_share", paper_static::tg_tension_share);
+      S.set("paper_static.d50_m3", paper_static::d50);
+      S.set("wall_time_s.specimen_build", build_seconds_);
+      S.set("wall_time_s.dem", loop_seconds_);
+      S.set("wall_time_s.analysis", std::chrono::duration<double>(clock_type::now() - analysis_start_).count());
+      const double end = model_->time();
+      if (!failed_)
+        std::cout << scene_ << ": warning: the specimen had not failed by Integration/Maximum time ("
+                  << s_.max_time * 1e6 << " us): the strength below is the largest stress so far; raise the "
                   << "maximum time or the platen velocity" << std::endl;
-      std::cout << scene << ": " << (disc_failed ? "failed" : "stopped") << " at " << model.time() * 1e6 << " us; "
-                << (uniaxial ? "uniaxial compressive strength " : "static tensile strength ") << peak / 1e6
-                << " MPa at a platen displacement of " << 2e3 * velocity_ * peak_time << " mm (paper "
-                << (uniaxial ? "129.6" : "13.3") << " MPa)" << std::endl;
-      if (fit.measured)
-        std::cout << scene << ": E " << fit.modulus / 1e9 << " GPa, Poisson's ratio " << fit.poisson << " (SG1, "
-                  << fit.samples << " samples; paper 42.3 GPa, 0.21)" << std::endl;
+      std::cout << scene_ << ": " << (failed_ ? "failed" : "stopped") << " at " << end * 1e6 << " us; "
+                << (uniaxial_ ? "uniaxial compressive strength " : "static tensile strength ") << peak_ / 1e6
+                << " MPa at a platen displacement of " << 2e3 * s_.platens.velocity * peak_time_ << " mm (paper "
+                << paper_strength / 1e6 << " MPa)" << std::endl;
+      if (fit_.measured)
+        std::cout << scene_ << ": E " << fit_.modulus / 1e9 << " GPa, Poisson's ratio " << fit_.poisson << " (SG1, "
+                  << fit_.samples << " samples; paper " << paper_static::elastic_modulus / 1e9 << " GPa, "
+                  << paper_static::poisson_ratio << ")" << std::endl;
       else
-        std::cout << scene << ": E and nu not measured at SG1: " << fit.why_not << std::endl;
+        std::cout << scene_ << ": E and nu not measured at SG1: " << fit_.why_not << std::endl;
     }
   } // namespace
 

@@ -5,6 +5,8 @@
 #include <kolsky/dem/lattice.h>
 #include <kolsky/dem/model.h>
 #include <kolsky/scenes/dem_lattice.h>
+#include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/time_loop.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +29,8 @@ namespace kolsky::scenes
       row_tension,
       velocity_pulse
     };
+
+    class LatticeRun;
 
     class DemLatticeScene : public Scene
     {
@@ -79,10 +83,9 @@ namespace kolsky::scenes
         }
         {
           auto s = prm.subsection("Integration");
+          Integration::declare(prm, {"", "0.0", "PFC local damping alpha (0.7 for quasi-static runs).", false});
           prm.declare("End time", "5e-5", Double(0), "Simulated time, s.");
-          prm.declare("Time step", "0", Double(0), "dt, s; 0 takes the stable step. A larger one than stable is refused.");
           prm.declare("Safety factor", "0.8", Double(0, 1), "dt_stable = safety x min(sqrt(m/sum k), sqrt(I/sum k_rot)).");
-          prm.declare("Local damping", "0.0", Double(0, 1), "PFC local damping alpha (0.7 for quasi-static runs).");
           prm.declare("Viscous damping", "0.0", Double(0, 1), "Critical damping ratio of every contact.");
           prm.declare("Stop after failure", "true", Bool(),
                       "End the run when the load has fallen below half its peak after bonds broke.");
@@ -154,11 +157,13 @@ namespace kolsky::scenes
             prm.require(pulse_t_ > 0, "Pulse duration", "a positive duration in s");
         }
         {
-          auto s   = prm.subsection("Integration");
+          auto s = prm.subsection("Integration");
+          Integration integration;
+          integration.parse(prm, false);
+          dt_      = integration.time_step;
+          damping_ = integration.local_damping;
           end_     = prm.get_double("End time");
-          dt_      = prm.get_double("Time step");
           safety_  = prm.get_double("Safety factor");
-          damping_ = prm.get_double("Local damping");
           viscous_ = prm.get_double("Viscous damping");
           stop_after_failure_ = prm.get_bool("Stop after failure");
           prm.require(end_ > 0, "End time", "a positive time in s");
@@ -172,236 +177,7 @@ namespace kolsky::scenes
         }
       }
 
-      void run(RunContext &ctx) override
-      {
-        dem::ModelOptions o;
-        o.thickness       = thick_;
-        o.local_damping   = damping_;
-        o.viscous_damping = viscous_;
-        o.safety          = safety_;
-        o.loading_axis    = loading_ == Loading::velocity_pulse ? 0.0 : 90.0;
-        o.threads         = ctx.threads;
-        dem::Model model(o, params_);
-        dem::LatticeLayout l = hex_ ? dem::add_hexagonal_lattice(model, columns_, rows_, radius_, density_)
-                                    : dem::add_square_lattice(model, columns_, rows_, radius_, density_);
-        const std::size_t bonds = model.bond_touching_pairs(1e-6 * radius_, params_, seed_);
-        std::size_t wall_top = 0, wall_bottom = 0;
-        const dem::Particles &p = model.particles();
-        if (loading_ == Loading::platen_compression)
-          {
-            dem::WallSpec w;
-            w.modulus  = platen_modulus_;
-            w.friction = platen_mu_;
-            w.a = {l.x_min - radius_, l.y_max}, w.b = {l.x_max + radius_, l.y_max}, w.name = "top platen";
-            wall_top = model.add_wall(w);
-            w.a = {l.x_min - radius_, l.y_min}, w.b = {l.x_max + radius_, l.y_min}, w.name = "bottom platen";
-            wall_bottom = model.add_wall(w);
-            model.set_wall_velocity(wall_top, {0, -velocity_});
-            model.set_wall_velocity(wall_bottom, {0, velocity_});
-          }
-        else if (loading_ == Loading::row_tension)
-          {
-            // clamped grips hold rotation too: a corner disk with one bond
-            // into the lattice could otherwise balance its moment only by
-            // bending that bond
-            const std::uint8_t mask = hold_lateral_ ? dem::fix_all : dem::fix_y;
-            for (std::size_t q : l.top_row)
-              model.fix_particle(q, mask, 0, velocity_, 0);
-            for (std::size_t q : l.bottom_row)
-              model.fix_particle(q, mask, 0, -velocity_, 0);
-          }
-        else
-          for (std::size_t q : l.left_column)
-            model.fix_particle(q, dem::fix_all, 0, 0, 0);
-        if (!restart_.empty())
-          model.load_checkpoint(restart_);
-
-        const double stable = model.stable_time_step();
-        const double dt     = dt_ > 0 ? dt_ : stable;
-        model.check_time_step(dt, "time step (Integration/Time step)");
-        model.compute_forces();
-
-        // rows away from the loaded ones, for the strain
-        auto row_mean_y = [&](std::size_t row) {
-          double s = 0;
-          for (std::size_t i = 0; i < columns_; ++i)
-            s += p.y[l.first + row * columns_ + i];
-          return s / double(columns_);
-        };
-        const std::size_t r_lo = loading_ == Loading::platen_compression ? std::min<std::size_t>(2, rows_ / 4) : 0;
-        const std::size_t r_hi = rows_ - 1 - r_lo;
-        const double h0        = row_mean_y(r_hi) - row_mean_y(r_lo);
-        // Width carried by a row pair: the span of its load-carrying bonds,
-        // (2C - 1) R for the hexagonal packing, 2 C R for the square one.
-        const double width = hex_ ? double(2 * columns_ - 1) * radius_ : double(2 * columns_) * radius_;
-
-        auto &energy_series = ctx.results.create_series(
-          "dem_energy", {{"time", "s"}, {"kinetic", "J"}, {"strain_linear", "J"}, {"strain_bond", "J"},
-                         {"slip_work", "J"}, {"damping_work", "J"}, {"broken_bond_energy", "J"},
-                         {"input_work", "J"}, {"residual", "J"}});
-        auto &load_series = ctx.results.create_series(
-          "dem_loading", {{"time", "s"}, {"force_top", "N"}, {"force_bottom", "N"}, {"stress", "Pa"},
-                          {"strain", "1"}, {"cracks_tension", "1"}, {"cracks_shear", "1"}, {"probe_velocity", "m/s"}});
-
-        const std::size_t probe = loading_ == Loading::velocity_pulse ? l.right_column[l.right_column.size() / 2]
-                                                                      : l.first;
-        double peak_stress = 0, peak_time = 0, peak_strain = 0, probe_peak = 0, probe_time = 0;
-        double first_crack_time = -1;
-        // least-squares slope of stress vs strain over the rising part
-        double sxx = 0, sxy = 0;
-        std::size_t fit_points = 0;
-        double next_sample = 0, next_checkpoint = checkpoint_ > 0 ? model.time() + checkpoint_ : 0;
-        const std::uint64_t every = sample_ > 0 ? 0 : 100;
-        std::uint64_t step = 0;
-        std::string stop_reason = "end time";
-        while (model.time() < end_ - 0.5 * dt)
-          {
-            RunContext::throw_if_stop_requested();
-            if (loading_ == Loading::velocity_pulse)
-              {
-                const double tt = model.time() + dt;
-                const double v  = tt < pulse_t_ ? pulse_v_ * std::pow(std::sin(M_PI * tt / pulse_t_), 2) : 0.0;
-                for (std::size_t q : l.left_column)
-                  model.fix_particle(q, dem::fix_all, v, 0, 0);
-              }
-            model.step(dt);
-            ++step;
-
-            double f_top = 0, f_bottom = 0;
-            if (loading_ == Loading::platen_compression)
-              f_top = model.wall_force(wall_top).y, f_bottom = -model.wall_force(wall_bottom).y;
-            else if (loading_ == Loading::row_tension)
-              {
-                for (std::size_t q : l.top_row)
-                  f_top -= p.fy[q]; // the holder pulls with minus the contact force
-                for (std::size_t q : l.bottom_row)
-                  f_bottom += p.fy[q];
-              }
-            else
-              for (std::size_t q : l.left_column)
-                f_top -= p.fx[q];
-            const double stress = 0.5 * (f_top + f_bottom) / (width * thick_);
-            const double strain = h0 > 0 ? std::fabs(row_mean_y(r_hi) - row_mean_y(r_lo) - h0) / h0 : 0.0;
-            if (stress > peak_stress)
-              peak_stress = stress, peak_time = model.time(), peak_strain = strain;
-            if (model.cracks().empty() && strain > 0)
-              sxx += strain * strain, sxy += strain * stress, ++fit_points;
-            if (first_crack_time < 0 && !model.cracks().empty())
-              first_crack_time = model.cracks().front().time;
-            if (std::fabs(p.vx[probe]) > probe_peak)
-              probe_peak = std::fabs(p.vx[probe]), probe_time = model.time();
-
-            const bool sample = every ? (step % every == 0) : (model.time() >= next_sample);
-            if (sample)
-              {
-                if (!every)
-                  next_sample += sample_;
-                const dem::Energies e = model.energies();
-                if (!std::isfinite(e.kinetic_translational))
-                  throw core::RunAborted("dem_lattice: the kinetic energy became NaN at t = " +
-                                         std::to_string(model.time()) + " s");
-                energy_series.append({model.time(), e.kinetic_translational + e.kinetic_rotational,
-                                      e.strain_linear, e.strain_bond, e.slip_work,
-                                      e.local_damping_work + e.viscous_damping_work, e.broken_bond_energy,
-                                      e.input_work(), e.residual()});
-                std::size_t shear = 0;
-                for (const auto &c : model.cracks())
-                  shear += c.shear;
-                load_series.append({model.time(), f_top, f_bottom, stress, strain,
-                                    double(model.cracks().size() - shear), double(shear), p.vx[probe]});
-                ctx.results.flush_if_due();
-              }
-            if (checkpoint_ > 0 && model.time() >= next_checkpoint)
-              {
-                model.save_checkpoint((ctx.output_folder / "dem_checkpoint.bin").string());
-                next_checkpoint += checkpoint_;
-              }
-            if (stop_after_failure_ && loading_ != Loading::velocity_pulse && !model.cracks().empty() &&
-                stress < 0.5 * peak_stress)
-              {
-                stop_reason = "load fell below half its peak after failure";
-                break;
-              }
-          }
-
-        model.write_cracks(ctx.results, "/dem/cracks");
-        ctx.results.flush();
-
-        // lattice theory (affine deformation of the bonded lattice, SPEC 2.3 stiffness rule)
-        const dem::ContactClassParameters &c = params_.transgranular[0];
-        const double kn_b = dem::pfc_normal_stiffness(c.bond_modulus, radius_, radius_, thick_);
-        const double ks_b = kn_b / c.bond_stiffness_ratio;
-        const double kn_c = dem::pfc_normal_stiffness(c.linear_modulus, radius_, radius_, thick_);
-        const double ks_c = kn_c / c.linear_stiffness_ratio;
-        const double kn = kn_b + (loading_ == Loading::platen_compression ? kn_c : 0.0);
-        const double ks = ks_b + (loading_ == Loading::platen_compression ? ks_c : 0.0);
-        const double mass = p.mass[l.first];
-        double modulus = 0, nu = 0, peak_theory = 0, c_p = 0;
-        if (hex_)
-          {
-            modulus     = 2 * std::sqrt(3.0) * kn * (kn + ks) / (3 * kn + ks) / thick_;
-            nu          = (kn - ks) / (3 * kn + ks);
-            // 60/120-degree bonds reach sigma_t: F_n = kn 2R (3 - nu)/4 eps
-            peak_theory = 4 * modulus * c.tensile_mean * thick_ / (kn_b * (3 - nu));
-            c_p         = radius_ * std::sqrt(3 * (3 * kn + ks) / (2 * mass));
-          }
-        else
-          {
-            modulus     = kn / thick_;
-            peak_theory = c.tensile_mean;
-            c_p         = 2 * radius_ * std::sqrt(kn / mass);
-          }
-        const dem::Energies e = model.energies();
-        std::size_t shear = 0, tg = 0;
-        for (const auto &cr : model.cracks())
-          shear += cr.shear, tg += cr.transgranular;
-        auto &s = ctx.summary;
-        s.set("lattice.packing", hex_ ? "hexagonal" : "square");
-        s.set("lattice.particles", p.size());
-        s.set("lattice.contacts", model.contacts().size());
-        s.set("lattice.bonds", bonds);
-        s.set("lattice.height_m", l.y_max - l.y_min);
-        s.set("lattice.width_m", l.x_max - l.x_min);
-        s.set("time_step.stable_s", stable);
-        s.set("time_step.used_s", dt);
-        s.set("time_step.limiter", model.stable_time_step_limiter());
-        s.set("run.steps", std::int64_t(step));
-        s.set("run.end_time_s", model.time());
-        s.set("run.stop_reason", stop_reason);
-        s.set("run.threads", std::int64_t(model.threads()));
-        s.set("run.rebuilds", std::int64_t(model.rebuild_count()));
-        s.set("response.peak_stress_Pa", peak_stress);
-        s.set("response.peak_time_s", peak_time);
-        s.set("response.strain_at_peak", peak_strain);
-        s.set("response.modulus_Pa", sxx > 0 && fit_points > 10 ? sxy / sxx : 0.0);
-        s.set("response.first_crack_time_s", first_crack_time);
-        s.set("theory.modulus_Pa", modulus);
-        s.set("theory.poisson_ratio", nu);
-        s.set("theory.peak_stress_Pa", peak_theory);
-        s.set("theory.p_wave_speed_m_per_s", c_p);
-        if (loading_ == Loading::velocity_pulse)
-          {
-            const double distance = p.x[probe] - p.x[l.left_column[l.left_column.size() / 2]];
-            // the pulse peak leaves the driven column at half the pulse duration
-            s.set("pulse.probe_peak_time_s", probe_time);
-            s.set("pulse.probe_peak_velocity_m_per_s", probe_peak);
-            s.set("pulse.wave_speed_m_per_s", distance / (probe_time - 0.5 * pulse_t_));
-            s.set("pulse.distance_m", distance);
-          }
-        s.set("cracks.total", model.cracks().size());
-        s.set("cracks.tension", model.cracks().size() - shear);
-        s.set("cracks.shear", shear);
-        s.set("cracks.transgranular", tg);
-        s.set("energy.kinetic_J", e.kinetic_translational + e.kinetic_rotational);
-        s.set("energy.strain_linear_J", e.strain_linear);
-        s.set("energy.strain_bond_J", e.strain_bond);
-        s.set("energy.slip_work_J", e.slip_work);
-        s.set("energy.damping_work_J", e.local_damping_work + e.viscous_damping_work);
-        s.set("energy.broken_bond_J", e.broken_bond_energy);
-        s.set("energy.input_work_J", e.input_work());
-        s.set("energy.residual_J", e.residual());
-        s.set("energy.relative_residual", e.input_work() > 0 ? std::fabs(e.residual()) / e.input_work() : 0.0);
-      }
+      void run(RunContext &ctx) override;
 
     private:
       bool hex_ = true;
@@ -416,7 +192,333 @@ namespace kolsky::scenes
       bool stop_after_failure_ = true, hold_lateral_ = true;
       double sample_ = 0, checkpoint_ = 0;
       std::string restart_;
+
+      friend class LatticeRun;
     };
+
+    /// One run of the scene: the lattice and its loading, the response
+    /// measured at every step, and the theory it is checked against.
+    class LatticeRun
+    {
+    public:
+      LatticeRun(const DemLatticeScene &scene, RunContext &ctx)
+        : s_(scene)
+        , ctx_(ctx)
+      {}
+
+      void build();
+      void apply_loading();
+      void choose_time_step();
+      void measure_geometry();
+      void open_series();
+      void load();
+      void report();
+
+    private:
+      double step();
+      double row_mean_y(std::size_t row) const;
+      void record(double t);
+      void report_theory(io::Summary &summary) const;
+
+      const DemLatticeScene &s_;
+      RunContext &ctx_;
+      std::unique_ptr<dem::Model> model_;
+      dem::LatticeLayout l_;
+      std::size_t bonds_ = 0, wall_top_ = 0, wall_bottom_ = 0;
+      double stable_ = 0, dt_ = 0;
+      std::size_t r_lo_ = 0, r_hi_ = 0, probe_ = 0;
+      double h0_ = 0, width_ = 0;
+      io::TimeSeries *energy_series_ = nullptr, *load_series_ = nullptr;
+
+      // the response after the last step
+      double f_top_ = 0, f_bottom_ = 0, stress_ = 0, strain_ = 0;
+      double peak_stress_ = 0, peak_time_ = 0, peak_strain_ = 0, probe_peak_ = 0, probe_time_ = 0;
+      double first_crack_time_ = -1;
+      // least-squares slope of stress vs strain over the rising part
+      double sxx_ = 0, sxy_ = 0;
+      std::size_t fit_points_ = 0;
+      std::uint64_t steps_ = 0;
+      bool stopped_ = false;
+      std::string stop_reason_ = "end time";
+    };
+
+    void DemLatticeScene::run(RunContext &ctx)
+    {
+      LatticeRun run(*this, ctx);
+      run.build();
+      run.apply_loading();
+      run.choose_time_step();
+      run.measure_geometry();
+      run.open_series();
+      run.load();
+      run.report();
+    }
+
+    void LatticeRun::build()
+    {
+      dem::ModelOptions o;
+      o.thickness       = s_.thick_;
+      o.local_damping   = s_.damping_;
+      o.viscous_damping = s_.viscous_;
+      o.safety          = s_.safety_;
+      o.loading_axis    = s_.loading_ == Loading::velocity_pulse ? 0.0 : 90.0;
+      o.threads         = ctx_.threads;
+      model_ = std::make_unique<dem::Model>(o, s_.params_);
+      l_ = s_.hex_ ? dem::add_hexagonal_lattice(*model_, s_.columns_, s_.rows_, s_.radius_, s_.density_)
+                   : dem::add_square_lattice(*model_, s_.columns_, s_.rows_, s_.radius_, s_.density_);
+      bonds_ = model_->bond_touching_pairs(1e-6 * s_.radius_, s_.params_, s_.seed_);
+    }
+
+    void LatticeRun::apply_loading()
+    {
+      dem::Model &model = *model_;
+      const double radius = s_.radius_, velocity = s_.velocity_;
+      if (s_.loading_ == Loading::platen_compression)
+        {
+          dem::WallSpec w;
+          w.modulus  = s_.platen_modulus_;
+          w.friction = s_.platen_mu_;
+          w.a = {l_.x_min - radius, l_.y_max}, w.b = {l_.x_max + radius, l_.y_max}, w.name = "top platen";
+          wall_top_ = model.add_wall(w);
+          w.a = {l_.x_min - radius, l_.y_min}, w.b = {l_.x_max + radius, l_.y_min}, w.name = "bottom platen";
+          wall_bottom_ = model.add_wall(w);
+          model.set_wall_velocity(wall_top_, {0, -velocity});
+          model.set_wall_velocity(wall_bottom_, {0, velocity});
+        }
+      else if (s_.loading_ == Loading::row_tension)
+        {
+          // clamped grips hold rotation too: a corner disk with one bond
+          // into the lattice could otherwise balance its moment only by
+          // bending that bond
+          const std::uint8_t mask = s_.hold_lateral_ ? dem::fix_all : dem::fix_y;
+          for (std::size_t q : l_.top_row)
+            model.fix_particle(q, mask, 0, velocity, 0);
+          for (std::size_t q : l_.bottom_row)
+            model.fix_particle(q, mask, 0, -velocity, 0);
+        }
+      else
+        for (std::size_t q : l_.left_column)
+          model.fix_particle(q, dem::fix_all, 0, 0, 0);
+      if (!s_.restart_.empty())
+        model.load_checkpoint(s_.restart_);
+    }
+
+    void LatticeRun::choose_time_step()
+    {
+      stable_ = model_->stable_time_step();
+      dt_ = s_.dt_ > 0 ? s_.dt_ : stable_;
+      model_->check_time_step(dt_, "time step (Integration/Time step)");
+      model_->compute_forces();
+    }
+
+    double LatticeRun::row_mean_y(std::size_t row) const
+    {
+      const dem::Particles &p = model_->particles();
+      double s = 0;
+      for (std::size_t i = 0; i < s_.columns_; ++i)
+        s += p.y[l_.first + row * s_.columns_ + i];
+      return s / double(s_.columns_);
+    }
+
+    /// The rows away from the loaded ones that the strain is measured
+    /// between, the width a row pair carries, and the probe of the pulse.
+    void LatticeRun::measure_geometry()
+    {
+      r_lo_ = s_.loading_ == Loading::platen_compression ? std::min<std::size_t>(2, s_.rows_ / 4) : 0;
+      r_hi_ = s_.rows_ - 1 - r_lo_;
+      h0_ = row_mean_y(r_hi_) - row_mean_y(r_lo_);
+      // Width carried by a row pair: the span of its load-carrying bonds,
+      // (2C - 1) R for the hexagonal packing, 2 C R for the square one.
+      width_ = s_.hex_ ? double(2 * s_.columns_ - 1) * s_.radius_ : double(2 * s_.columns_) * s_.radius_;
+      probe_ = s_.loading_ == Loading::velocity_pulse ? l_.right_column[l_.right_column.size() / 2] : l_.first;
+    }
+
+    void LatticeRun::open_series()
+    {
+      energy_series_ = &ctx_.results.create_series(
+        "dem_energy", {{"time", "s"}, {"kinetic", "J"}, {"strain_linear", "J"}, {"strain_bond", "J"},
+                       {"slip_work", "J"}, {"damping_work", "J"}, {"broken_bond_energy", "J"},
+                       {"input_work", "J"}, {"residual", "J"}});
+      load_series_ = &ctx_.results.create_series(
+        "dem_loading", {{"time", "s"}, {"force_top", "N"}, {"force_bottom", "N"}, {"stress", "Pa"},
+                        {"strain", "1"}, {"cracks_tension", "1"}, {"cracks_shear", "1"}, {"probe_velocity", "m/s"}});
+    }
+
+    /// Steps to the end time, or until the load has fallen below half its
+    /// peak after bonds broke (when asked); a row every sample interval (or
+    /// every 100 steps), a checkpoint every checkpoint interval.
+    void LatticeRun::load()
+    {
+      dem::Model &model = *model_;
+      TimeLoop loop(ctx_, "dem_lattice", s_.end_, model.time());
+      Phase phase;
+      phase.name = "loading";
+      phase.goes_on = [this](double t) { return !stopped_ && t < s_.end_ - 0.5 * dt_; };
+      phase.step = [this] { return step(); };
+      if (s_.sample_ > 0)
+        phase.samplers.push_back(every_interval(0.0, s_.sample_, [this](double t) { record(t); }));
+      else
+        phase.samplers.push_back(every_steps(100, [this](double t) { record(t); }));
+      if (s_.checkpoint_ > 0)
+        phase.samplers.push_back(every_interval(model.time() + s_.checkpoint_, s_.checkpoint_, [this](double) {
+          model_->save_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string());
+        }));
+      phase.samplers.push_back([this](double) {
+        if (s_.stop_after_failure_ && s_.loading_ != Loading::velocity_pulse && !model_->cracks().empty() &&
+            stress_ < 0.5 * peak_stress_)
+          {
+            stop_reason_ = "load fell below half its peak after failure";
+            stopped_ = true;
+          }
+      });
+      loop.run(phase);
+      model.write_cracks(ctx_.results, "/dem/cracks");
+      ctx_.results.flush();
+    }
+
+    double LatticeRun::step()
+    {
+      dem::Model &model = *model_;
+      const dem::Particles &p = model.particles();
+      if (s_.loading_ == Loading::velocity_pulse)
+        {
+          const double tt = model.time() + dt_;
+          const double v  = tt < s_.pulse_t_ ? s_.pulse_v_ * std::pow(std::sin(M_PI * tt / s_.pulse_t_), 2) : 0.0;
+          for (std::size_t q : l_.left_column)
+            model.fix_particle(q, dem::fix_all, v, 0, 0);
+        }
+      model.step(dt_);
+      ++steps_;
+
+      f_top_ = 0, f_bottom_ = 0;
+      if (s_.loading_ == Loading::platen_compression)
+        f_top_ = model.wall_force(wall_top_).y, f_bottom_ = -model.wall_force(wall_bottom_).y;
+      else if (s_.loading_ == Loading::row_tension)
+        {
+          for (std::size_t q : l_.top_row)
+            f_top_ -= p.fy[q]; // the holder pulls with minus the contact force
+          for (std::size_t q : l_.bottom_row)
+            f_bottom_ += p.fy[q];
+        }
+      else
+        for (std::size_t q : l_.left_column)
+          f_top_ -= p.fx[q];
+      stress_ = 0.5 * (f_top_ + f_bottom_) / (width_ * s_.thick_);
+      strain_ = h0_ > 0 ? std::fabs(row_mean_y(r_hi_) - row_mean_y(r_lo_) - h0_) / h0_ : 0.0;
+      if (stress_ > peak_stress_)
+        peak_stress_ = stress_, peak_time_ = model.time(), peak_strain_ = strain_;
+      if (model.cracks().empty() && strain_ > 0)
+        sxx_ += strain_ * strain_, sxy_ += strain_ * stress_, ++fit_points_;
+      if (first_crack_time_ < 0 && !model.cracks().empty())
+        first_crack_time_ = model.cracks().front().time;
+      if (std::fabs(p.vx[probe_]) > probe_peak_)
+        probe_peak_ = std::fabs(p.vx[probe_]), probe_time_ = model.time();
+      return model.time();
+    }
+
+    void LatticeRun::record(double t)
+    {
+      const dem::Energies e = model_->energies();
+      if (!std::isfinite(e.kinetic_translational))
+        throw core::RunAborted("dem_lattice: the kinetic energy became NaN at t = " + std::to_string(t) + " s");
+      energy_series_->append({t, e.kinetic_translational + e.kinetic_rotational, e.strain_linear, e.strain_bond,
+                              e.slip_work, e.local_damping_work + e.viscous_damping_work, e.broken_bond_energy,
+                              e.input_work(), e.residual()});
+      std::size_t shear = 0;
+      for (const auto &c : model_->cracks())
+        shear += c.shear;
+      load_series_->append({t, f_top_, f_bottom_, stress_, strain_, double(model_->cracks().size() - shear),
+                            double(shear), model_->particles().vx[probe_]});
+      ctx_.results.flush_if_due();
+    }
+
+    /// Lattice theory: the affine deformation of the bonded lattice with the
+    /// PFC stiffness rule (doc/model.md 2.3).
+    void LatticeRun::report_theory(io::Summary &s) const
+    {
+      const dem::ContactClassParameters &c = s_.params_.transgranular[0];
+      const double radius = s_.radius_, thick = s_.thick_;
+      const double kn_b = dem::pfc_normal_stiffness(c.bond_modulus, radius, radius, thick);
+      const double ks_b = kn_b / c.bond_stiffness_ratio;
+      const double kn_c = dem::pfc_normal_stiffness(c.linear_modulus, radius, radius, thick);
+      const double ks_c = kn_c / c.linear_stiffness_ratio;
+      const bool platens = s_.loading_ == Loading::platen_compression;
+      const double kn = kn_b + (platens ? kn_c : 0.0);
+      const double ks = ks_b + (platens ? ks_c : 0.0);
+      const double mass = model_->particles().mass[l_.first];
+      double modulus = 0, nu = 0, peak_theory = 0, c_p = 0;
+      if (s_.hex_)
+        {
+          modulus     = 2 * std::sqrt(3.0) * kn * (kn + ks) / (3 * kn + ks) / thick;
+          nu          = (kn - ks) / (3 * kn + ks);
+          // 60/120-degree bonds reach sigma_t: F_n = kn 2R (3 - nu)/4 eps
+          peak_theory = 4 * modulus * c.tensile_mean * thick / (kn_b * (3 - nu));
+          c_p         = radius * std::sqrt(3 * (3 * kn + ks) / (2 * mass));
+        }
+      else
+        {
+          modulus     = kn / thick;
+          peak_theory = c.tensile_mean;
+          c_p         = 2 * radius * std::sqrt(kn / mass);
+        }
+      s.set("theory.modulus_Pa", modulus);
+      s.set("theory.poisson_ratio", nu);
+      s.set("theory.peak_stress_Pa", peak_theory);
+      s.set("theory.p_wave_speed_m_per_s", c_p);
+    }
+
+    void LatticeRun::report()
+    {
+      dem::Model &model = *model_;
+      const dem::Particles &p = model.particles();
+      const dem::Energies e = model.energies();
+      std::size_t shear = 0, tg = 0;
+      for (const auto &cr : model.cracks())
+        shear += cr.shear, tg += cr.transgranular;
+      auto &s = ctx_.summary;
+      s.set("lattice.packing", s_.hex_ ? "hexagonal" : "square");
+      s.set("lattice.particles", p.size());
+      s.set("lattice.contacts", model.contacts().size());
+      s.set("lattice.bonds", bonds_);
+      s.set("lattice.height_m", l_.y_max - l_.y_min);
+      s.set("lattice.width_m", l_.x_max - l_.x_min);
+      s.set("time_step.stable_s", stable_);
+      s.set("time_step.used_s", dt_);
+      s.set("time_step.limiter", model.stable_time_step_limiter());
+      s.set("run.steps", std::int64_t(steps_));
+      s.set("run.end_time_s", model.time());
+      s.set("run.stop_reason", stop_reason_);
+      s.set("run.threads", std::int64_t(model.threads()));
+      s.set("run.rebuilds", std::int64_t(model.rebuild_count()));
+      s.set("response.peak_stress_Pa", peak_stress_);
+      s.set("response.peak_time_s", peak_time_);
+      s.set("response.strain_at_peak", peak_strain_);
+      s.set("response.modulus_Pa", sxx_ > 0 && fit_points_ > 10 ? sxy_ / sxx_ : 0.0);
+      s.set("response.first_crack_time_s", first_crack_time_);
+      report_theory(s);
+      if (s_.loading_ == Loading::velocity_pulse)
+        {
+          const double distance = p.x[probe_] - p.x[l_.left_column[l_.left_column.size() / 2]];
+          // the pulse peak leaves the driven column at half the pulse duration
+          s.set("pulse.probe_peak_time_s", probe_time_);
+          s.set("pulse.probe_peak_velocity_m_per_s", probe_peak_);
+          s.set("pulse.wave_speed_m_per_s", distance / (probe_time_ - 0.5 * s_.pulse_t_));
+          s.set("pulse.distance_m", distance);
+        }
+      s.set("cracks.total", model.cracks().size());
+      s.set("cracks.tension", model.cracks().size() - shear);
+      s.set("cracks.shear", shear);
+      s.set("cracks.transgranular", tg);
+      s.set("energy.kinetic_J", e.kinetic_translational + e.kinetic_rotational);
+      s.set("energy.strain_linear_J", e.strain_linear);
+      s.set("energy.strain_bond_J", e.strain_bond);
+      s.set("energy.slip_work_J", e.slip_work);
+      s.set("energy.damping_work_J", e.local_damping_work + e.viscous_damping_work);
+      s.set("energy.broken_bond_J", e.broken_bond_energy);
+      s.set("energy.input_work_J", e.input_work());
+      s.set("energy.residual_J", e.residual());
+      s.set("energy.relative_residual", e.input_work() > 0 ? std::fabs(e.residual()) / e.input_work() : 0.0);
+    }
   } // namespace
 
   std::unique_ptr<Scene> make_dem_lattice_scene() { return std::make_unique<DemLatticeScene>(); }

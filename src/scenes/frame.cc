@@ -154,27 +154,83 @@ namespace kolsky::scenes
     }
   } // namespace
 
+  namespace
+  {
+    /// Reads and checks the parameter file; prints an input error as one
+    /// line on stderr and returns nullptr then.
+    std::unique_ptr<Prepared> prepare_or_report(const Invocation &invocation)
+    {
+      try
+        {
+          return prepare(invocation);
+        }
+      catch (const core::InputError &e)
+        {
+          std::cerr << "kolsky: error: " << e.what() << std::endl;
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          std::ostringstream info;
+          e.print_info(info);
+          std::string text = info.str();
+          std::replace(text.begin(), text.end(), '\n', ' ');
+          std::cerr << "kolsky: error: " << invocation.parameter_file << ": " << text << std::endl;
+        }
+      return nullptr;
+    }
+
+    /// The run's inputs and provenance, at the top of run.h5.
+    void write_inputs(io::ResultsFile &results, const Prepared &prepared, const Invocation &invocation)
+    {
+      const FrameSettings &settings = prepared.settings;
+      results.write_text("/input/parameters.prm", prepared.file.text());
+      results.write_text("/input/overrides", prepared.file.overrides_text());
+      results.write_text("/input/resolved.prm", prepared.prm.resolved_text());
+      results.write_text("/input/parameter_file", std::filesystem::absolute(prepared.file.name()).string());
+      results.write_attribute("/", "kolsky_version", KOLSKY_VERSION);
+      results.write_attribute("/", "git_revision", KOLSKY_GIT_REVISION);
+      results.write_attribute("/", "start_time_utc", utc_now());
+      results.write_attribute("/", "scene", settings.scene);
+      results.write_attribute("/", "command_line", invocation.command_line);
+      results.write_attribute("/", "threads", std::to_string(settings.threads));
+      results.flush();
+    }
+
+    struct Outcome
+    {
+      int code = core::exit_ok;
+      std::string status = "completed", reason;
+    };
+
+    /// Runs the scene; a stop, bad input found while running, or a failure
+    /// becomes the outcome, so that the frame still writes the summary.
+    Outcome run_scene(Scene &scene, RunContext &context)
+    {
+      try
+        {
+          scene.run(context);
+        }
+      catch (const core::RunAborted &e)
+        {
+          return {core::exit_run_aborted, "aborted", e.what()};
+        }
+      catch (const core::InputError &e)
+        {
+          return {core::exit_input_error, "input error", e.what()};
+        }
+      catch (const std::exception &e)
+        {
+          return {core::exit_internal, "failed", e.what()};
+        }
+      return {};
+    }
+  } // namespace
+
   int run_parameter_file(const Invocation &invocation)
   {
-    std::unique_ptr<Prepared> prepared;
-    try
-      {
-        prepared = prepare(invocation);
-      }
-    catch (const core::InputError &e)
-      {
-        std::cerr << "kolsky: error: " << e.what() << std::endl;
-        return core::exit_input_error;
-      }
-    catch (const dealii::ExceptionBase &e)
-      {
-        std::ostringstream info;
-        e.print_info(info);
-        std::string text = info.str();
-        std::replace(text.begin(), text.end(), '\n', ' ');
-        std::cerr << "kolsky: error: " << invocation.parameter_file << ": " << text << std::endl;
-        return core::exit_input_error;
-      }
+    const std::unique_ptr<Prepared> prepared = prepare_or_report(invocation);
+    if (!prepared)
+      return core::exit_input_error;
 
     const FrameSettings &settings = prepared->settings;
     if (invocation.validate_only)
@@ -200,23 +256,11 @@ namespace kolsky::scenes
 
     const auto start = std::chrono::steady_clock::now();
     io::Summary summary;
-    int code = core::exit_ok;
-    std::string status = "completed", reason;
+    Outcome outcome;
     try
       {
         io::ResultsFile results((settings.output_folder / "run.h5").string(), settings.flush_interval);
-        results.write_text("/input/parameters.prm", prepared->file.text());
-        results.write_text("/input/overrides", prepared->file.overrides_text());
-        results.write_text("/input/resolved.prm", prepared->prm.resolved_text());
-        results.write_text("/input/parameter_file", std::filesystem::absolute(prepared->file.name()).string());
-        results.write_attribute("/", "kolsky_version", KOLSKY_VERSION);
-        results.write_attribute("/", "git_revision", KOLSKY_GIT_REVISION);
-        results.write_attribute("/", "start_time_utc", utc_now());
-        results.write_attribute("/", "scene", settings.scene);
-        results.write_attribute("/", "command_line", invocation.command_line);
-        results.write_attribute("/", "threads", std::to_string(settings.threads));
-        results.flush();
-
+        write_inputs(results, *prepared, invocation);
         summary.set("run.scene", settings.scene);
         summary.set("run.kolsky_version", KOLSKY_VERSION);
         summary.set("run.git_revision", KOLSKY_GIT_REVISION);
@@ -224,37 +268,17 @@ namespace kolsky::scenes
         std::cout << "kolsky " << KOLSKY_VERSION << " (" << KOLSKY_GIT_REVISION << "): scene '" << settings.scene
                   << "', results in " << settings.output_folder.string() << std::endl;
 
-        RunContext context{results, summary, settings.output_folder, settings.threads};
-        try
-          {
-            prepared->scene->run(context);
-          }
-        catch (const core::RunAborted &e)
-          {
-            status = "aborted";
-            reason = e.what();
-            code = core::exit_run_aborted;
-          }
-        catch (const core::InputError &e)
-          {
-            status = "input error";
-            reason = e.what();
-            code = core::exit_input_error;
-          }
-        catch (const std::exception &e)
-          {
-            status = "failed";
-            reason = e.what();
-            code = core::exit_internal;
-          }
+        RunContext context{results, summary, settings.output_folder, settings.threads,
+                           progress_mode_for_stderr(invocation.quiet)};
+        outcome = run_scene(*prepared->scene, context);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        summary.set("run.status", status);
-        if (!reason.empty())
-          summary.set("run.stop_reason", reason);
+        summary.set("run.status", outcome.status);
+        if (!outcome.reason.empty())
+          summary.set("run.stop_reason", outcome.reason);
         summary.set("run.wall_time_s", wall);
         results.write_text("/summary.json", summary.to_json());
         results.flush();
-        if (code == core::exit_ok)
+        if (outcome.code == core::exit_ok)
           export_csv(settings, results);
       }
     catch (const std::exception &e)
@@ -264,15 +288,15 @@ namespace kolsky::scenes
       }
     summary.write((settings.output_folder / "summary.json").string());
 
-    if (code == core::exit_input_error)
-      std::cerr << "kolsky: error: " << reason << std::endl;
-    else if (code != core::exit_ok)
-      std::cerr << "kolsky: run stopped (" << status << "): " << reason << "; what was written up to then is in "
-                << settings.output_folder.string() << std::endl;
+    if (outcome.code == core::exit_input_error)
+      std::cerr << "kolsky: error: " << outcome.reason << std::endl;
+    else if (outcome.code != core::exit_ok)
+      std::cerr << "kolsky: run stopped (" << outcome.status << "): " << outcome.reason
+                << "; what was written up to then is in " << settings.output_folder.string() << std::endl;
     else
       std::cout << "kolsky: done in " << summary.number("run.wall_time_s") << " s; summary in "
                 << (settings.output_folder / "summary.json").string() << std::endl;
-    return code;
+    return outcome.code;
   }
 
   int print_parameters(const std::string &scene, std::ostream &out)

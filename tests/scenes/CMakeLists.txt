@@ -51,3 +51,12 @@ if(brazilian IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_BINARY_DIR}/interrupted)
   set_tests_properties(scene.interrupted_run_keeps_its_cracks PROPERTIES TIMEOUT 400)
 endif()
+
+# A run shows its progress on stderr, a line at a time when stderr is not a
+# terminal, and nothing with --quiet.
+if(bar_wave IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.progress_line
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/progress_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/bar_wave_fem1d.prm bar_wave ${CMAKE_CURRENT_BINARY_DIR}/progress)
+  set_tests_properties(scene.progress_line PROPERTIES TIMEOUT 300)
+endif()

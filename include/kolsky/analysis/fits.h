@@ -37,7 +37,7 @@ namespace kolsky::analysis
   /// Least squares in DIF (Levenberg-Marquardt) from the log-linear start.
   DifFit fit_dif_law(const std::vector<double> &strain_rate, const std::vector<double> &dif);
 
-  /// d50 = 1 / (a + b rate^c) (SPEC section 4).
+  /// d50 = 1 / (a + b rate^c) (doc/model.md 4).
   struct FragmentSizeFit
   {
     double a = 0, b = 0, c = 0;

@@ -19,4 +19,11 @@ namespace kolsky::analysis
   /// Union-find over the intact bonds (pairs of particle indices).
   Fragments find_fragments(const std::vector<double> &particle_volume,
                            const std::vector<std::pair<std::uint32_t, std::uint32_t>> &intact_bonds);
+
+  /// The fragments of a bonded particle model given as its plain arrays:
+  /// each particle a disc of volume pi r^2 t, the intact bonds the contacts
+  /// (i[k], j[k]) whose state[k] has the `bonded` bit.
+  Fragments find_fragments(const std::vector<double> &radius, double thickness, const std::vector<std::uint32_t> &i,
+                           const std::vector<std::uint32_t> &j, const std::vector<std::uint8_t> &state,
+                           std::uint8_t bonded);
 } // namespace kolsky::analysis

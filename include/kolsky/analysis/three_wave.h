@@ -45,7 +45,7 @@ namespace kolsky::analysis
     double specimen_present_until = INFINITY;
   };
 
-  /// The three-wave analysis of SPEC section 4: waves shifted to the specimen
+  /// The three-wave analysis of doc/model.md 4: waves shifted to the specimen
   /// faces, end forces, Brazilian tensile stress, rates and equilibrium.
   /// Forces are positive in compression. Time 0 is the arrival of the
   /// incident front at the specimen face.

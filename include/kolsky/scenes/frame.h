@@ -15,6 +15,7 @@ namespace kolsky::scenes
     std::string parameter_file;
     std::vector<std::string> overrides; // "Sub/Entry=value"
     bool validate_only = false;
+    bool quiet = false; ///< no progress line on stderr
     std::string command_line;
   };
 

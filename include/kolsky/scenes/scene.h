@@ -3,6 +3,7 @@
 #include <kolsky/core/parameters.h>
 #include <kolsky/io/results_file.h>
 #include <kolsky/io/summary.h>
+#include <kolsky/scenes/progress.h>
 
 #include <filesystem>
 #include <functional>
@@ -21,6 +22,8 @@ namespace kolsky::scenes
     std::filesystem::path output_folder;
     /// Worker threads the run may use (>= 1).
     unsigned threads = 1;
+    /// How the time loop shows its progress on stderr.
+    ProgressMode progress = ProgressMode::quiet;
 
     /// True once SIGINT or SIGTERM arrived. A scene checks it in its time loop
     /// and then throws core::RunAborted; the frame keeps what was written.

@@ -1,0 +1,74 @@
+#include <kolsky/scenes/parameter_blocks.h>
+
+namespace kolsky::scenes
+{
+  using dealii::Patterns::Double;
+  using dealii::Patterns::List;
+
+  void declare_time_step(core::ParameterSet &prm, const std::string &documentation)
+  {
+    prm.declare("Time step", "0", Double(0),
+                documentation.empty() ? "dt, s; 0 takes the stable step. A larger one than stable is refused."
+                                      : documentation);
+  }
+
+  void Integration::declare(core::ParameterSet &prm, const Declaration &declaration)
+  {
+    declare_time_step(prm, declaration.time_step_documentation);
+    prm.declare("Local damping", declaration.local_damping_default, Double(0, 1),
+                declaration.local_damping_documentation);
+    if (declaration.energy_guard)
+      prm.declare("Energy growth limit", "0.05", Double(0),
+                  "Stop with an error when the DEM energy balance residual exceeds this fraction of the input "
+                  "work (a numerical blow-up).");
+  }
+
+  void Integration::parse(const core::ParameterSet &prm, bool energy_guard)
+  {
+    time_step = prm.get_double("Time step");
+    local_damping = prm.get_double("Local damping");
+    if (energy_guard)
+      energy_growth_limit = prm.get_positive("Energy growth limit");
+  }
+
+  void SpecimenGaugePlaces::declare(core::ParameterSet &prm)
+  {
+    prm.declare("Specimen gauge positions", "0, 0.0125, -0.0125", List(Double()),
+                "x of the specimen gauges SG1, SG2, ... on the loading axis (specimen centre at 0), m; SG1 "
+                "gives the specimen's E and nu.");
+    prm.declare("Specimen gauge radius", "2e-3", Double(0), "Radius of each gauge's measurement circle, m.");
+  }
+
+  void SpecimenGaugePlaces::parse(const core::ParameterSet &prm)
+  {
+    positions = prm.get_double_list("Specimen gauge positions");
+    radius = prm.get_positive("Specimen gauge radius");
+  }
+
+  void Platens::declare(core::ParameterSet &prm)
+  {
+    auto s = prm.subsection("Platens");
+    prm.declare("Velocity", "0.05", Double(0),
+                "Speed of each platen towards the specimen's centre, m/s (the specimen closes at twice this). "
+                "Quasi-static when the time to the peak is many P-wave transits of the specimen (about 9 us "
+                "across 50 mm of granite): the summary's equilibrium factor and kinetic share at the peak say "
+                "whether it was.");
+    prm.declare("Modulus", "210e9", Double(0),
+                "E of the particle-platen contacts: k_n = 2 t E (PFC rule with L = R), Pa.");
+    prm.declare("Stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-platen contacts.");
+    prm.declare("Friction", "0.3", Double(0),
+                "Friction coefficient between particles and platens. Dry steel on rock (the paper's platens "
+                "had no bearing strips) is about 0.2-0.5; with 0 a plain disc sits in neutral equilibrium "
+                "between the platens and, once a rim particle under one of them breaks, slides sideways "
+                "instead of seating.");
+  }
+
+  void Platens::parse(const core::ParameterSet &prm)
+  {
+    auto s = prm.subsection("Platens");
+    velocity = prm.get_positive("Velocity");
+    modulus = prm.get_positive("Modulus");
+    stiffness_ratio = prm.get_positive("Stiffness ratio");
+    friction = prm.get_double("Friction");
+  }
+} // namespace kolsky::scenes
