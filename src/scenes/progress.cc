@@ -75,20 +75,23 @@ namespace kolsky::scenes
 
   void ProgressLine::end_phase(double t)
   {
-    if (mode_ == ProgressMode::lines)
-      write(t, clock_type::now());
+    if (mode_ == ProgressMode::lines && t != phase_t0_) // a phase that took no step says nothing
+      {
+        out_ << text(t, clock_type::now(), true) << std::endl;
+        next_write_ = clock_type::now() + interval_;
+      }
     clear();
   }
 
-  std::string ProgressLine::text(double t, clock_type::time_point now) const
+  std::string ProgressLine::text(double t, clock_type::time_point now, bool phase_done) const
   {
     const double wall = std::chrono::duration<double>(now - start_).count();
     const double phase_wall = std::chrono::duration<double>(now - phase_start_).count();
     const double share = end_time_ > 0 ? std::clamp(t / end_time_, 0.0, 1.0) : 0.0;
     std::ostringstream line;
-    line << scene_ << ": " << phase_ << ", t = " << sim_time_text(t) << " of " << sim_time_text(end_time_) << " ("
-         << std::lround(100 * share) << " %), wall " << duration_text(wall);
-    if (t > phase_t0_ && phase_wall > 0)
+    line << scene_ << ": " << phase_ << (phase_done ? " done" : "") << ", t = " << sim_time_text(t) << " of "
+         << sim_time_text(end_time_) << " (" << std::lround(100 * share) << " %), wall " << duration_text(wall);
+    if (!phase_done && t > phase_t0_ && phase_wall > 0)
       line << ", about " << duration_text((end_time_ - t) * phase_wall / (t - phase_t0_)) << " left";
     return line.str();
   }

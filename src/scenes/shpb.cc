@@ -529,13 +529,13 @@ namespace kolsky::scenes
           dem_seconds_ = coupled_->timing().dem;
           bar_seconds_ += coupled_->timing().bars;
           coupling_seconds_ = std::max(0.0, coupled_seconds - coupled_->timing().dem - coupled_->timing().bars);
-          bar_seconds_ += loop.run(bars_alone("bars alone, faces released", t_end_)).wall;
+          bar_seconds_ += loop.run(bars_alone("bars alone (faces released)", t_end_)).wall;
         }
       else
         {
           couple_directly();
           bar_seconds_ += loop.run(bars_in_contact("bars in contact", t_specimen_end_, true)).wall;
-          bar_seconds_ += loop.run(bars_in_contact("bars in contact, after the analysed record", t_end_, false)).wall;
+          bar_seconds_ += loop.run(bars_in_contact("bars in contact (past the analysed record)", t_end_, false)).wall;
         }
     }
 

@@ -50,8 +50,9 @@ namespace kolsky::scenes
     /// so that what the scene prints next starts on a clean line.
     void end_phase(double t);
 
-    /// The text of the line at simulated time t and wall time `now`.
-    std::string text(double t, clock_type::time_point now) const;
+    /// The text of the line at simulated time t and wall time `now`; a
+    /// finished phase's line says so instead of estimating the time left.
+    std::string text(double t, clock_type::time_point now, bool phase_done = false) const;
 
   private:
     void write(double t, clock_type::time_point now);
