@@ -25,8 +25,9 @@ namespace kolsky::scenes
     /// How the time loop shows its progress on stderr.
     ProgressMode progress = ProgressMode::quiet;
 
-    /// True once SIGINT or SIGTERM arrived. A scene checks it in its time loop
-    /// and then throws core::RunAborted; the frame keeps what was written.
+    /// True once SIGINT or SIGTERM arrived. The time loop (time_loop.h)
+    /// checks it after every step and then throws core::RunAborted; the
+    /// frame keeps what was written.
     static bool stop_requested();
     /// Throws core::RunAborted naming the signal when a stop was requested.
     static void throw_if_stop_requested();
