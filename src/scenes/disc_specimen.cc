@@ -35,144 +35,187 @@ namespace kolsky::scenes
     macro_crack_band = unsigned(prm.get_integer("Macro crack band"));
   }
 
+  namespace
+  {
+    /// The cracks as the reports read them: times on the scene's clock and
+    /// positions about the disc's centre.
+    struct CrackSet
+    {
+      std::vector<double> radii, widths, distances;
+      std::vector<analysis::CrackPoint> points;
+      double first_time = INFINITY, first_distance = 0;
+    };
+
+    void report_crack_shares(io::Summary &S, const std::vector<dem::CrackRecord> &cracks)
+    {
+      std::size_t counts[4] = {0, 0, 0, 0}; // IG tension, IG shear, TG tension, TG shear
+      for (const auto &c : cracks)
+        ++counts[(c.transgranular ? 2 : 0) + (c.shear ? 1 : 0)];
+      const double total = double(std::max<std::size_t>(1, cracks.size()));
+      S.set("cracks.total", cracks.size());
+      S.set("cracks.ig_tension_share", double(counts[0]) / total);
+      S.set("cracks.ig_shear_share", double(counts[1]) / total);
+      S.set("cracks.tg_tension_share", double(counts[2]) / total);
+      S.set("cracks.tg_shear_share", double(counts[3]) / total);
+    }
+
+    /// Fills the report's times and tension-orientation histogram on the way.
+    CrackSet collect_cracks(const std::vector<dem::CrackRecord> &cracks, dem::Vec2 centre, double time_offset,
+                            CrackReport &report)
+    {
+      CrackSet set;
+      std::vector<double> &hist = report.tension_orientation_histogram;
+      hist.assign(18, 0.0);
+      for (const auto &c : cracks)
+        {
+          report.times.push_back(c.time + time_offset);
+          set.radii.push_back(c.radius);
+          set.widths.push_back(c.width);
+          set.points.push_back({report.times.back(), c.x - centre.x, c.y - centre.y, c.shear});
+          set.distances.push_back(std::hypot(set.points.back().x, set.points.back().y));
+          if (!c.shear)
+            hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
+          if (report.times.back() < set.first_time)
+            set.first_time = report.times.back(), set.first_distance = set.distances.back();
+        }
+      return set;
+    }
+
+    /// Damage (doc/model.md 4, eq. 13) on a uniform clock and its Weibull fit (eq. 14).
+    void report_damage(RunContext &ctx, const std::vector<double> &crack_times, const CrackSet &set,
+                       double damage_span, double damage_interval)
+    {
+      io::Summary &S = ctx.summary;
+      std::vector<double> times;
+      for (double s = 0; s <= damage_span; s += damage_interval)
+        times.push_back(s);
+      const auto omega = analysis::damage_curve(crack_times, set.radii, set.widths, times);
+      ctx.results.write_vector("/dem/damage/time", times, "s");
+      ctx.results.write_vector("/dem/damage/omega", omega, "1");
+      try
+        {
+          const auto fit = analysis::fit_weibull_damage(times, omega);
+          S.set("damage.weibull_a_s", fit.a);
+          S.set("damage.weibull_b", fit.b);
+          S.set("damage.weibull_rms", fit.rms_residual);
+        }
+      catch (const std::invalid_argument &failure)
+        {
+          S.set("damage.weibull_fit", std::string("not possible: ") + failure.what());
+        }
+    }
+
+    /// Splitting against crushing: the tensile cracks outside the contact zones.
+    void report_splitting(io::Summary &S, const CrackSet &set, const grains::DiscSpecimen &disc,
+                          const CrackPatternSettings &settings, CrackReport &report)
+    {
+      const analysis::SplittingGeometry geometry{0.5 * disc.diameter,
+                                                 std::min(disc.face_half_distance(), 0.5 * disc.diameter),
+                                                 settings.contact_zone_depth * disc.diameter,
+                                                 settings.axial_band_half_width * disc.diameter};
+      const auto split = analysis::measure_splitting(set.points, geometry);
+      S.set("cracks.contact_zone_depth_m", geometry.contact_depth);
+      S.set("cracks.contact_zone_count", split.contact_zone_count);
+      S.set("cracks.central_tension_count", split.central_tension_count);
+      S.set("cracks.axial_band_half_width_m", geometry.band_half_width);
+      S.set("cracks.axial_band_area_share", split.axial_band_area_share);
+      S.set("cracks.uniform_axis_angle_deg", split.uniform_axis_angle);
+      S.set("cracks.uniform_axis_elongation", split.uniform_axis_elongation);
+      if (!split.initiation_found) // no tensile crack outside the contact zones
+        return;
+      report.splitting_initiation_time = split.initiation_time;
+      S.set("cracks.axial_band_tension_share", split.axial_band_tension_share);
+      S.set("cracks.axial_band_concentration", split.axial_band_tension_share / split.axial_band_area_share);
+      S.set("cracks.splitting_initiation_time_s", split.initiation_time);
+      S.set("cracks.splitting_initiation_x_m", split.initiation_x);
+      S.set("cracks.splitting_initiation_distance_from_centre_m", std::hypot(split.initiation_x, split.initiation_y));
+      S.set("cracks.splitting_early_median_abs_x_m", split.early_median_abs_x);
+      S.set("cracks.splitting_early_count", split.early_count);
+      if (std::isfinite(split.axis_angle)) // three or more cracks
+        S.set("cracks.tension_axis_angle_deg", split.axis_angle);
+      if (std::isfinite(split.axis_elongation)) // not all on one line
+        S.set("cracks.tension_axis_elongation", split.axis_elongation);
+    }
+
+    /// The crack statistics that need at least one crack.
+    void report_crack_field(RunContext &ctx, const grains::DiscSpecimen &disc, const CrackPatternSettings &settings,
+                            double damage_span, double damage_interval, const CrackSet &set, CrackReport &report)
+    {
+      io::Summary &S = ctx.summary;
+      const auto [early_median, early_count] = analysis::median_of_earliest(report.times, set.distances);
+      S.set("cracks.early_median_distance_from_centre_m", early_median);
+      S.set("cracks.early_count", early_count);
+      S.set("cracks.first_time_s", set.first_time);
+      S.set("cracks.first_distance_from_centre_m", set.first_distance);
+      report_damage(ctx, report.times, set, damage_span, damage_interval);
+      // Macro crack: the tensile cracks' spread across the loading axis.
+      double sum_y2 = 0, n_t = 0;
+      for (const auto &c : set.points)
+        if (!c.shear)
+          sum_y2 += c.y * c.y, n_t += 1;
+      S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);
+      report_splitting(S, set, disc, settings, report);
+    }
+
+    /// Fragments (particles joined by intact bonds, at the end) and the crack
+    /// the disc split along, between the two largest.
+    void report_fragments_and_macro_crack(RunContext &ctx, const dem::Model &model, const CrackSet &set,
+                                          const CrackPatternSettings &settings, CrackReport &report)
+    {
+      io::Summary &S = ctx.summary;
+      const auto &p = model.particles();
+      std::vector<double> volume(p.size());
+      for (std::size_t i = 0; i < p.size(); ++i)
+        volume[i] = M_PI * p.radius[i] * p.radius[i] * model.thickness();
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
+      const auto &c = model.contacts();
+      for (std::size_t k = 0; k < c.size(); ++k)
+        if (c.state[k] & dem::contact_bonded)
+          bonds.emplace_back(c.i[k], c.j[k]);
+      const auto fragments = analysis::find_fragments(volume, bonds);
+      S.set("fragments.count", fragments.size.size());
+      S.set("fragments.largest_m3", fragments.size.empty() ? 0.0 : fragments.size.front());
+      S.set("fragments.d50_m3", fragments.d50);
+      ctx.results.write_vector("/dem/fragments/sorted_size", fragments.sorted_size, "m^3");
+      ctx.results.write_vector("/dem/fragments/passing_fraction", fragments.passing_fraction, "1");
+
+      std::vector<std::uint32_t> first_particle, second_particle;
+      for (const auto &crack : model.cracks())
+        first_particle.push_back(crack.i), second_particle.push_back(crack.j);
+      report.macro_crack = analysis::measure_macro_crack(set.points, first_particle, second_particle, bonds,
+                                                         fragments.fragment_of, fragments.size,
+                                                         settings.macro_crack_band);
+      const auto &m = report.macro_crack;
+      if (!m.found)
+        {
+          S.set("cracks.macro_crack", "not found: " + m.why_not);
+          return;
+        }
+      S.set("cracks.macro_crack.count", m.count);
+      S.set("cracks.macro_crack.tension_share", m.tension_share);
+      S.set("cracks.macro_crack.first_time_s", m.first_time);
+      S.set("cracks.macro_crack.first_x_m", m.first_x);
+      S.set("cracks.macro_crack.first_y_m", m.first_y);
+      S.set("cracks.macro_crack.nucleation_median_abs_x_m", m.nucleation_median_abs_x);
+      S.set("cracks.macro_crack.nucleation_count", m.nucleation_count);
+      S.set("cracks.macro_crack.median_abs_y_m", m.median_abs_y);
+    }
+  } // namespace
+
   CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const grains::DiscSpecimen &disc,
                                           const CrackPatternSettings &settings, double time_offset,
                                           double damage_span, double damage_interval)
   {
-    io::Summary &S = ctx.summary;
     CrackReport report;
     const auto &cracks = model.cracks();
-    std::size_t counts[4] = {0, 0, 0, 0}; // IG tension, IG shear, TG tension, TG shear
-    for (const auto &c : cracks)
-      ++counts[(c.transgranular ? 2 : 0) + (c.shear ? 1 : 0)];
-    const double total = double(std::max<std::size_t>(1, cracks.size()));
-    S.set("cracks.total", cracks.size());
-    S.set("cracks.ig_tension_share", double(counts[0]) / total);
-    S.set("cracks.ig_shear_share", double(counts[1]) / total);
-    S.set("cracks.tg_tension_share", double(counts[2]) / total);
-    S.set("cracks.tg_shear_share", double(counts[3]) / total);
+    report_crack_shares(ctx.summary, cracks);
     model.write_cracks(ctx.results);
-
-    std::vector<double> radii, widths, distances;
-    std::vector<double> &hist = report.tension_orientation_histogram;
-    hist.assign(18, 0.0);
-    std::vector<analysis::CrackPoint> points; // about the disc's centre
-    const dem::Vec2 centre = disc.centre();
-    double first = INFINITY, first_distance = 0;
-    for (const auto &c : cracks)
-      {
-        report.times.push_back(c.time + time_offset);
-        radii.push_back(c.radius);
-        widths.push_back(c.width);
-        points.push_back({report.times.back(), c.x - centre.x, c.y - centre.y, c.shear});
-        distances.push_back(std::hypot(points.back().x, points.back().y));
-        if (!c.shear)
-          hist[std::min<std::size_t>(17, std::size_t(c.angle / 10.0))] += 1;
-        if (report.times.back() < first)
-          first = report.times.back(), first_distance = distances.back();
-      }
-    ctx.results.write_vector("/dem/tension_crack_orientation_histogram", hist,
+    const CrackSet set = collect_cracks(cracks, disc.centre(), time_offset, report);
+    ctx.results.write_vector("/dem/tension_crack_orientation_histogram", report.tension_orientation_histogram,
                              "count per 10 degrees from the loading axis");
     if (!cracks.empty())
-      {
-        const auto [early_median, early_count] = analysis::median_of_earliest(report.times, distances);
-        S.set("cracks.early_median_distance_from_centre_m", early_median);
-        S.set("cracks.early_count", early_count);
-        S.set("cracks.first_time_s", first);
-        S.set("cracks.first_distance_from_centre_m", first_distance);
-        std::vector<double> times;
-        for (double s = 0; s <= damage_span; s += damage_interval)
-          times.push_back(s);
-        const auto omega = analysis::damage_curve(report.times, radii, widths, times);
-        ctx.results.write_vector("/dem/damage/time", times, "s");
-        ctx.results.write_vector("/dem/damage/omega", omega, "1");
-        try
-          {
-            const auto fit = analysis::fit_weibull_damage(times, omega);
-            S.set("damage.weibull_a_s", fit.a);
-            S.set("damage.weibull_b", fit.b);
-            S.set("damage.weibull_rms", fit.rms_residual);
-          }
-        catch (const std::invalid_argument &failure)
-          {
-            S.set("damage.weibull_fit", std::string("not possible: ") + failure.what());
-          }
-        // Macro crack: the tensile cracks' spread across the loading axis.
-        double sum_y2 = 0, n_t = 0;
-        for (const auto &c : points)
-          if (!c.shear)
-            sum_y2 += c.y * c.y, n_t += 1;
-        S.set("cracks.tension_rms_distance_from_axis_m", n_t > 0 ? std::sqrt(sum_y2 / n_t) : 0.0);
-
-        // Splitting against crushing: the contact zones apart.
-        const analysis::SplittingGeometry geometry{0.5 * disc.diameter,
-                                                   std::min(disc.face_half_distance(), 0.5 * disc.diameter),
-                                                   settings.contact_zone_depth * disc.diameter,
-                                                   settings.axial_band_half_width * disc.diameter};
-        const auto split = analysis::measure_splitting(points, geometry);
-        S.set("cracks.contact_zone_depth_m", geometry.contact_depth);
-        S.set("cracks.contact_zone_count", split.contact_zone_count);
-        S.set("cracks.central_tension_count", split.central_tension_count);
-        S.set("cracks.axial_band_half_width_m", geometry.band_half_width);
-        S.set("cracks.axial_band_area_share", split.axial_band_area_share);
-        S.set("cracks.uniform_axis_angle_deg", split.uniform_axis_angle);
-        S.set("cracks.uniform_axis_elongation", split.uniform_axis_elongation);
-        if (split.initiation_found) // tensile cracks outside the contact zones
-          {
-            report.splitting_initiation_time = split.initiation_time;
-            S.set("cracks.axial_band_tension_share", split.axial_band_tension_share);
-            S.set("cracks.axial_band_concentration", split.axial_band_tension_share / split.axial_band_area_share);
-            S.set("cracks.splitting_initiation_time_s", split.initiation_time);
-            S.set("cracks.splitting_initiation_x_m", split.initiation_x);
-            S.set("cracks.splitting_initiation_distance_from_centre_m",
-                  std::hypot(split.initiation_x, split.initiation_y));
-            S.set("cracks.splitting_early_median_abs_x_m", split.early_median_abs_x);
-            S.set("cracks.splitting_early_count", split.early_count);
-            if (std::isfinite(split.axis_angle)) // three or more cracks
-              S.set("cracks.tension_axis_angle_deg", split.axis_angle);
-            if (std::isfinite(split.axis_elongation)) // not all on one line
-              S.set("cracks.tension_axis_elongation", split.axis_elongation);
-          }
-      }
-
-    // Fragments: particles joined by intact bonds, at the end.
-    const auto &p = model.particles();
-    std::vector<double> volume(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i)
-      volume[i] = M_PI * p.radius[i] * p.radius[i] * model.thickness();
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
-    const auto &c = model.contacts();
-    for (std::size_t k = 0; k < c.size(); ++k)
-      if (c.state[k] & dem::contact_bonded)
-        bonds.emplace_back(c.i[k], c.j[k]);
-    const auto fragments = analysis::find_fragments(volume, bonds);
-    S.set("fragments.count", fragments.size.size());
-    S.set("fragments.largest_m3", fragments.size.empty() ? 0.0 : fragments.size.front());
-    S.set("fragments.d50_m3", fragments.d50);
-    ctx.results.write_vector("/dem/fragments/sorted_size", fragments.sorted_size, "m^3");
-    ctx.results.write_vector("/dem/fragments/passing_fraction", fragments.passing_fraction, "1");
-
-    // The crack the disc split along, and where it began.
-    std::vector<std::uint32_t> first_particle, second_particle;
-    for (const auto &crack : cracks)
-      first_particle.push_back(crack.i), second_particle.push_back(crack.j);
-    report.macro_crack = analysis::measure_macro_crack(points, first_particle, second_particle, bonds,
-                                                       fragments.fragment_of, fragments.size,
-                                                       settings.macro_crack_band);
-    const auto &m = report.macro_crack;
-    if (m.found)
-      {
-        S.set("cracks.macro_crack.count", m.count);
-        S.set("cracks.macro_crack.tension_share", m.tension_share);
-        S.set("cracks.macro_crack.first_time_s", m.first_time);
-        S.set("cracks.macro_crack.first_x_m", m.first_x);
-        S.set("cracks.macro_crack.first_y_m", m.first_y);
-        S.set("cracks.macro_crack.nucleation_median_abs_x_m", m.nucleation_median_abs_x);
-        S.set("cracks.macro_crack.nucleation_count", m.nucleation_count);
-        S.set("cracks.macro_crack.median_abs_y_m", m.median_abs_y);
-      }
-    else
-      S.set("cracks.macro_crack", "not found: " + m.why_not);
+      report_crack_field(ctx, disc, settings, damage_span, damage_interval, set, report);
+    report_fragments_and_macro_crack(ctx, model, set, settings, report);
     return report;
   }
 
