@@ -58,10 +58,11 @@ namespace kolsky::scenes
     clear();
   }
 
-  void ProgressLine::start_phase(const std::string &name, double t)
+  void ProgressLine::start_phase(const std::string &name, double t, double planned_end)
   {
     phase_ = name;
     phase_t0_ = t;
+    phase_end_ = planned_end;
     phase_start_ = clock_type::now();
     if (mode_ == ProgressMode::terminal)
       write(t, phase_start_);
@@ -91,8 +92,11 @@ namespace kolsky::scenes
     std::ostringstream line;
     line << scene_ << ": " << phase_ << (phase_done ? " done" : "") << ", t = " << sim_time_text(t) << " of "
          << sim_time_text(end_time_) << " (" << std::lround(100 * share) << " %), wall " << duration_text(wall);
+    const bool phase_end_planned = std::isfinite(phase_end_) && phase_end_ < end_time_;
+    const double estimate_end = phase_end_planned ? phase_end_ : end_time_;
     if (!phase_done && t > phase_t0_ && phase_wall > 0)
-      line << ", about " << duration_text((end_time_ - t) * phase_wall / (t - phase_t0_)) << " left";
+      line << ", about " << duration_text(std::max(0.0, estimate_end - t) * phase_wall / (t - phase_t0_)) << " left"
+           << (phase_end_planned ? " in this phase" : "");
     return line.str();
   }
 

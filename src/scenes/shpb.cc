@@ -553,6 +553,7 @@ namespace kolsky::scenes
       Phase phase;
       phase.name = name;
       phase.goes_on = [until](double t) { return t < until - 1e-15; };
+      phase.planned_end = until;
       phase.step = [this, until] { return step_bars(std::min(dt_bars_, until - t_)); };
       phase.samplers = {[this](double) { ctx_.results.flush_if_due(); }};
       return phase;
@@ -563,6 +564,7 @@ namespace kolsky::scenes
       Phase phase;
       phase.name = "bars and disc coupled";
       phase.goes_on = [this](double t) { return t < t_specimen_end_ - 1e-15; };
+      phase.planned_end = t_specimen_end_;
       phase.step = [this] {
         coupled_->step(dt_coupled_);
         return t_ += dt_coupled_;
@@ -592,6 +594,7 @@ namespace kolsky::scenes
       Phase phase;
       phase.name = name;
       phase.goes_on = [until](double t) { return t < until - 1e-15; };
+      phase.planned_end = until;
       phase.step = [this] {
         direct_->step();
         return t_ += incident_->time_step();

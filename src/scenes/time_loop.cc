@@ -21,7 +21,7 @@ namespace kolsky::scenes
     using clock_type = ProgressLine::clock_type;
     PhaseTiming timing;
     const auto start = clock_type::now();
-    progress_.start_phase(phase.name, t_);
+    progress_.start_phase(phase.name, t_, phase.planned_end);
     try
       {
         while (phase.goes_on(t_))

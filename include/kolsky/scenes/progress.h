@@ -27,9 +27,10 @@ namespace kolsky::scenes
 
   /// The line a user watching a long run reads: the phase, the simulated
   /// time against the planned end, the share done, the wall time and an
-  /// estimate of the time left. The estimate runs the rest of the simulated
-  /// time at the current phase's pace, so it is only as good as the phases
-  /// ahead are alike in cost.
+  /// estimate of the time left. The estimate runs the rest of the phase at
+  /// its pace so far, when the phase's end is planned; otherwise the rest of
+  /// the run. Phases differ in cost by orders of magnitude (bars alone
+  /// against bars and disc), so one pace is never carried into another.
   class ProgressLine
   {
   public:
@@ -43,7 +44,9 @@ namespace kolsky::scenes
     ProgressLine(const ProgressLine &) = delete;
     ProgressLine &operator=(const ProgressLine &) = delete;
 
-    void start_phase(const std::string &name, double t);
+    /// `planned_end`: the simulated time the phase plans to end at, NaN
+    /// when not known.
+    void start_phase(const std::string &name, double t, double planned_end);
     /// Writes the line when it is due (cheap otherwise).
     void update(double t, clock_type::time_point now);
     /// `lines`: a line for the finished phase; `terminal`: clears the line,
@@ -64,7 +67,7 @@ namespace kolsky::scenes
     double end_time_;
     clock_type::duration interval_;
     clock_type::time_point start_, phase_start_, next_write_;
-    double phase_t0_ = 0;
+    double phase_t0_ = 0, phase_end_ = 0;
     std::size_t written_width_ = 0;
   };
 } // namespace kolsky::scenes

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ namespace kolsky::scenes
     /// Checked before every step with the time reached: the phase goes on
     /// while it returns true.
     std::function<bool(double t)> goes_on;
+    /// The simulated time the phase plans to end at, for the progress
+    /// line's estimate of the time left in it; NaN when only the run's end
+    /// is known (the estimate then covers the rest of the run).
+    double planned_end = std::numeric_limits<double>::quiet_NaN();
     /// Advances the process by one step; returns the time reached.
     std::function<double()> step;
     /// After every step, after the loop's own samplers, in this order. A
