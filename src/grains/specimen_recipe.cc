@@ -1,6 +1,7 @@
 // The specimen recipe: parameters, then packing, grains (tessellation or
 // image) and bonds. doc/model.md 2.1-2.3.
 #include <kolsky/core/input_error.h>
+#include <kolsky/dem/contact_class_input.h>
 #include <kolsky/grains/image_grains.h>
 #include <kolsky/grains/specimen_recipe.h>
 
@@ -154,21 +155,13 @@ namespace kolsky::grains
     static void declare_intergranular(core::ParameterSet &prm)
     {
       auto s = prm.subsection("Intergranular");
-      prm.declare("Linear modulus", "0.2e9", Double(0), "Pa (Table 3).");
-      prm.declare("Linear stiffness ratio", "1.5", Double(0), "k_n / k_s.");
-      prm.declare("Friction", "0.8", Double(0), "mu.");
-      prm.declare("Bond modulus", "0.2e9", Double(0), "Pa.");
-      prm.declare("Bond stiffness ratio", "3.0", Double(0), "kbar_n / kbar_s.");
-      prm.declare("Friction angle", "38.6", Double(0, 89), "phi, degrees.");
-      prm.declare("Cohesion", "50e6", Double(0), "Pa.");
-      prm.declare("Cohesion std", "0", Double(0), "Pa.");
-      prm.declare("Tensile strength", "23e6", Double(0), "Pa.");
-      prm.declare("Tensile strength std", "0", Double(0), "Pa.");
-      prm.declare("Beta", "1.0", Double(0),
-                  "Weight of the bending moment in the bond stress of every bond, intergranular and "
-                  "transgranular (doc/model.md 2.3): 1 is PFC's parallel bond, 0 the paper's force-only eqs. 6-8.");
-      prm.declare("Bonded contacts slide", "false", dealii::Patterns::Bool(),
-                  "Every bonded contact, intergranular and transgranular: true lets the linear part slide at "
+      // Table 3's intergranular values.
+      dem::ContactClassInput::declare(prm, {"0.2e9", "1.5", "0.8", "0.2e9", "3.0", "38.6", "50e6", "0", "23e6", "0"});
+      dem::ContactClassInput::declare_bond_law(
+        prm,
+        "Weight of the bending moment in the bond stress of every bond, intergranular and transgranular "
+        "(doc/model.md 2.3): 1 is PFC's parallel bond, 0 the paper's force-only eqs. 6-8.",
+        "Every bonded contact, intergranular and transgranular: true lets the linear part slide at "
                   "mu |F_n| under its intact bond (PFC's linear parallel bond); false, the paper's eq. 9, makes "
                   "mu the residual friction of the broken contact, so that a bonded contact is elastic in shear. "
                   "Sliding under the bond raises the granite's Poisson's ratio from 0.22 to 0.42 (with 30 GPa "
@@ -270,22 +263,8 @@ namespace kolsky::grains
     void parse_intergranular(core::ParameterSet &prm)
     {
       auto s = prm.subsection("Intergranular");
-      auto &c = params_.intergranular;
-      c = {"IG",
-           prm.get_double("Linear modulus"),
-           prm.get_double("Linear stiffness ratio"),
-           prm.get_double("Friction"),
-           prm.get_double("Bond modulus"),
-           prm.get_double("Bond stiffness ratio"),
-           prm.get_double("Friction angle"),
-           prm.get_double("Cohesion"),
-           prm.get_double("Cohesion std"),
-           prm.get_double("Tensile strength"),
-           prm.get_double("Tensile strength std")};
-      params_.beta                  = prm.get_double("Beta");
-      params_.bonded_contacts_slide = prm.get_bool("Bonded contacts slide");
-      prm.require(c.linear_stiffness_ratio > 0, "Linear stiffness ratio", "a positive ratio");
-      prm.require(c.bond_stiffness_ratio > 0, "Bond stiffness ratio", "a positive ratio");
+      params_.intergranular = dem::ContactClassInput::parse(prm, "IG");
+      dem::ContactClassInput::parse_bond_law(prm, params_);
     }
 
     void parse_grains(core::ParameterSet &prm)

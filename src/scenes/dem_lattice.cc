@@ -2,6 +2,7 @@
 // velocity pulse: drives the whole DEM engine without the bars, and carries
 // the lattice theory to check it against.
 #include <kolsky/core/input_error.h>
+#include <kolsky/dem/contact_class_input.h>
 #include <kolsky/dem/lattice.h>
 #include <kolsky/dem/model.h>
 #include <kolsky/scenes/dem_lattice.h>
@@ -51,20 +52,11 @@ namespace kolsky::scenes
         }
         {
           auto s = prm.subsection("Contact");
-          prm.declare("Linear modulus", "95e9", Double(0), "E_c of the linear part, k_n = 2 min(R) t E_c / (R1+R2), Pa.");
-          prm.declare("Linear stiffness ratio", "1.0", Double(0), "k_n / k_s of the linear part.");
-          prm.declare("Friction", "0.13", Double(0), "Coulomb coefficient mu of the linear part.");
-          prm.declare("Bond modulus", "95e9", Double(0), "E of the parallel bond, Pa.");
-          prm.declare("Bond stiffness ratio", "1.0", Double(0), "kbar_n / kbar_s of the bond.");
-          prm.declare("Friction angle", "7.5", Double(0, 89), "phi of the bond's shear envelope, degrees.");
-          prm.declare("Cohesion", "196e6", Double(0), "Mean bond cohesion c, Pa.");
-          prm.declare("Cohesion std", "0", Double(0), "Standard deviation of c, Pa.");
-          prm.declare("Tensile strength", "105e6", Double(0), "Mean bond tensile strength sigma_t, Pa.");
-          prm.declare("Tensile strength std", "0", Double(0), "Standard deviation of sigma_t, Pa.");
-          prm.declare("Beta", "1.0", Double(0), "Weight of the bending moment in the bond's normal stress.");
-          prm.declare("Bonded contacts slide", "false", Bool(),
-                      "true: the linear part slides at mu |F_n| under an intact bond (PFC's linear parallel "
-                      "bond); false: mu is the residual friction of a broken contact (the paper's eq. 9).");
+          dem::ContactClassInput::declare(prm, {"95e9", "1.0", "0.13", "95e9", "1.0", "7.5", "196e6", "0", "105e6", "0"});
+          dem::ContactClassInput::declare_bond_law(
+            prm, "Weight of the bending moment in the bond's normal stress.",
+            "true: the linear part slides at mu |F_n| under an intact bond (PFC's linear parallel bond); false: mu "
+            "is the residual friction of a broken contact (the paper's eq. 9).");
         }
         {
           auto s = prm.subsection("Loading");
@@ -120,21 +112,8 @@ namespace kolsky::scenes
         {
           auto s = prm.subsection("Contact");
           dem::ContactClassParameters &c = params_.transgranular[0];
-          c.name                   = mineral_;
-          c.linear_modulus         = prm.get_double("Linear modulus");
-          c.linear_stiffness_ratio = prm.get_double("Linear stiffness ratio");
-          c.friction               = prm.get_double("Friction");
-          c.bond_modulus           = prm.get_double("Bond modulus");
-          c.bond_stiffness_ratio   = prm.get_double("Bond stiffness ratio");
-          c.friction_angle         = prm.get_double("Friction angle");
-          c.cohesion_mean          = prm.get_double("Cohesion");
-          c.cohesion_std           = prm.get_double("Cohesion std");
-          c.tensile_mean           = prm.get_double("Tensile strength");
-          c.tensile_std            = prm.get_double("Tensile strength std");
-          params_.beta             = prm.get_double("Beta");
-          params_.bonded_contacts_slide = prm.get_bool("Bonded contacts slide");
-          prm.require(c.linear_stiffness_ratio > 0, "Linear stiffness ratio", "a positive ratio k_n/k_s");
-          prm.require(c.bond_stiffness_ratio > 0, "Bond stiffness ratio", "a positive ratio kbar_n/kbar_s");
+          c = dem::ContactClassInput::parse(prm, mineral_);
+          dem::ContactClassInput::parse_bond_law(prm, params_);
           prm.require(c.bond_modulus > 0, "Bond modulus", "a positive modulus in Pa (the lattice is bonded)");
           prm.require(c.tensile_mean > 0, "Tensile strength", "a positive strength in Pa");
           prm.require(c.cohesion_mean > 0, "Cohesion", "a positive cohesion in Pa");
