@@ -52,7 +52,22 @@ namespace
     return kolsky::core::exit_input_error;
   }
 
-  /// A positive whole number for `bench MODULE OPTION VALUE`, or false.
+  /// The largest value a bench option takes: what fits its type, and for
+  /// the sizes what this machine's memory holds (a DEM particle with its
+  /// contacts takes about 360 B; a bar cell with its dofs well under 1 kB).
+  unsigned long largest_bench_value(const std::string &option)
+  {
+    if (option == "--particles")
+      return 20'000'000;
+    if (option == "--cells")
+      return 10'000'000;
+    if (option == "--threads")
+      return 256;
+    return 1'000'000'000; // --steps, an unsigned count
+  }
+
+  /// Reads the value of option args[i] as a whole number in [1, its largest];
+  /// otherwise sets `error` to the usage error and returns false.
   bool positive_value(const std::string &module, const std::vector<std::string> &args, std::size_t i,
                       unsigned long &value, int &error)
   {
@@ -61,17 +76,24 @@ namespace
         error = usage_error("bench " + module + ": " + args[i] + " needs a value");
         return false;
       }
-    try
+    const std::string &text = args[i + 1];
+    const unsigned long largest = largest_bench_value(args[i]);
+    const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+    if (!digits)
       {
-        std::size_t used = 0;
-        value = std::stoul(args[i + 1], &used);
-        if (used != args[i + 1].size() || value == 0)
-          throw std::invalid_argument("");
+        error = usage_error("bench " + module + ": " + args[i] + " '" + text + "': expected a positive whole number");
+        return false;
       }
-    catch (const std::exception &)
+    // More significant digits than the largest value has are too large
+    // whatever they say (and would overflow the conversion).
+    const std::string significant = text.substr(std::min(text.find_first_not_of('0'), text.size()));
+    const bool too_large =
+      significant.size() > std::to_string(largest).size() || (!significant.empty() && std::stoul(significant) > largest);
+    value = too_large || significant.empty() ? 0 : std::stoul(significant);
+    if (too_large || value == 0)
       {
-        error = usage_error("bench " + module + ": " + args[i] + " '" + args[i + 1] +
-                            "': expected a positive whole number");
+        error = usage_error("bench " + module + ": " + args[i] + " '" + text + "': expected a whole number from 1 to " +
+                            std::to_string(largest) + (too_large ? " (the size asked for is larger)" : ""));
         return false;
       }
     return true;

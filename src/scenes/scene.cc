@@ -17,6 +17,8 @@ namespace kolsky::scenes
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
+    // A closed terminal: the run ends as for SIGTERM, with its summary.
+    sigaction(SIGHUP, &action, nullptr);
   }
 
   bool RunContext::stop_requested()
@@ -27,6 +29,7 @@ namespace kolsky::scenes
   void RunContext::throw_if_stop_requested()
   {
     if (received_signal != 0)
-      throw core::RunAborted(std::string("stopped by signal ") + (received_signal == SIGINT ? "SIGINT" : "SIGTERM"));
+      throw core::RunAborted(std::string("stopped by signal ") +
+                             (received_signal == SIGINT ? "SIGINT" : received_signal == SIGHUP ? "SIGHUP" : "SIGTERM"));
   }
 } // namespace kolsky::scenes

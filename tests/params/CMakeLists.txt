@@ -33,3 +33,8 @@ if(shpb IN_LIST KOLSKY_SCENES AND uniaxial_compression IN_LIST KOLSKY_SCENES)
                    ${CMAKE_SOURCE_DIR}/params/uniaxial-granite-static.prm
                    "Minerals,Intergranular,Specimen/Thickness,Specimen/Radius mean,Specimen/Radius std,Specimen/Minimum radius,Specimen/Radius ratio,Specimen/Seed")
 endif()
+
+# 5. `kolsky bench` refuses counts it cannot honour (too large, signed, zero)
+#    with exit 2 and one line, and runs a count in range as asked.
+add_test(NAME params.bench_counts_out_of_range
+         COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench_arguments_test.py $<TARGET_FILE:kolsky>)

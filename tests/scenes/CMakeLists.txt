@@ -50,6 +50,13 @@ if(brazilian IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm brazilian cracks_tension,cracks_shear
             ${CMAKE_CURRENT_BINARY_DIR}/interrupted)
   set_tests_properties(scene.interrupted_run_keeps_its_cracks PROPERTIES TIMEOUT 400)
+  # A closed terminal (SIGHUP) ends a run as SIGTERM does: exit 3, a summary
+  # that names the signal, the cracks so far.
+  add_test(NAME scene.sighup_ends_a_run_with_its_summary
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm brazilian cracks_tension,cracks_shear
+            ${CMAKE_CURRENT_BINARY_DIR}/hangup SIGHUP)
+  set_tests_properties(scene.sighup_ends_a_run_with_its_summary PROPERTIES TIMEOUT 400)
 endif()
 
 # A run shows its progress on stderr, a line at a time when stderr is not a

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
-"""Interrupts a running scene with SIGINT once bonds have broken and checks
-what it keeps.
+"""Interrupts a running scene with a signal (SIGINT unless named) once bonds
+have broken and checks what it keeps.
 
-usage: interrupt_test.py KOLSKY PRM SERIES CRACK_COLUMNS WORKDIR
+usage: interrupt_test.py KOLSKY PRM SERIES CRACK_COLUMNS WORKDIR [SIGNAL]
 
 SERIES is the time series to watch, CRACK_COLUMNS its comma-separated crack
 count columns. The run must exit with code 3 (stopped early), its summary
-must say it was aborted by SIGINT, and run.h5 must hold the crack log of the
+must say it was aborted by that signal, and run.h5 must hold the crack log of the
 bonds broken so far: at least as many records as the last flushed row of the
 series counted, all at times the run had reached, each with a position and
 an orientation in [0, 180) degrees.
@@ -34,6 +34,7 @@ def cracks_on_disk(path, series, columns):
 
 def main():
     kolsky, prm, series, crack_columns, workdir = sys.argv[1:6]
+    signal_name = sys.argv[6] if len(sys.argv) > 6 else 'SIGINT'
     columns = crack_columns.split(',')
     started = start_and_wait(kolsky, prm, workdir, lambda h5: cracks_on_disk(h5, series, columns) > 0)
     if started is None:
@@ -41,7 +42,7 @@ def main():
         return 1
     run, folder, h5 = started
     counted = cracks_on_disk(h5, series, columns)
-    run.send_signal(signal.SIGINT)
+    run.send_signal(getattr(signal, signal_name))
     output = run.communicate(timeout=120)[0].decode()
     print(output)
     failures = []
@@ -49,9 +50,9 @@ def main():
         failures.append('exit code %d, expected 3 (a run stopped early)' % run.returncode)
     with open(os.path.join(folder, 'summary.json')) as f:
         summary = json.load(f)
-    if summary['run']['status'] != 'aborted' or 'SIGINT' not in summary['run'].get('stop_reason', ''):
-        failures.append('summary run.status %r, stop_reason %r: expected aborted by SIGINT'
-                        % (summary['run']['status'], summary['run'].get('stop_reason')))
+    if summary['run']['status'] != 'aborted' or signal_name not in summary['run'].get('stop_reason', ''):
+        failures.append('summary run.status %r, stop_reason %r: expected aborted by %s'
+                        % (summary['run']['status'], summary['run'].get('stop_reason'), signal_name))
     with h5py.File(h5, 'r') as f:
         if 'dem/cracks/time' not in f:
             failures.append('run.h5 holds no crack log (/dem/cracks)')
