@@ -2,6 +2,7 @@
 #include <kolsky/core/parameters.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -341,12 +342,14 @@ namespace kolsky::core
 
   double ParameterSet::get_double(const std::string &entry) const
   {
-    return prm_.get_double(entry);
+    const double v = prm_.get_double(entry);
+    require(std::isfinite(v), entry, "expected a finite number");
+    return v;
   }
 
   double ParameterSet::get_positive(const std::string &entry) const
   {
-    const double v = prm_.get_double(entry);
+    const double v = get_double(entry);
     require(v > 0, entry, "expected a positive number");
     return v;
   }
@@ -388,6 +391,9 @@ namespace kolsky::core
           }
         if (used != item.size())
           fail(entry, "expected a comma-separated list of numbers, and '" + item + "' is not a number");
+        // std::stod reads "inf" and "nan", which no entry means.
+        if (!std::isfinite(v))
+          fail(entry, "expected a comma-separated list of finite numbers, and '" + item + "' is not finite");
         values.push_back(v);
       }
     return values;

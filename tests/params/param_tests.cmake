@@ -30,3 +30,5 @@ kolsky_scene_test(PREFIX params NAME front_origin_beyond_the_flat SCENE shpb PRM
 kolsky_scene_test(PREFIX params NAME brazilian_block SCENE brazilian PRM ${good_brazilian})
 kolsky_scene_test(PREFIX params NAME uniaxial_disc SCENE uniaxial_compression
                   PRM ${CMAKE_SOURCE_DIR}/tests/scenes/uniaxial_compression.prm)
+kolsky_scene_test(PREFIX params NAME mineral_density_infinite SCENE specimen PRM ${good_specimen})
+kolsky_scene_test(PREFIX params NAME mineral_modulus_nan SCENE specimen PRM ${good_specimen})
