@@ -72,17 +72,30 @@ namespace kolsky::analysis
     return f;
   }
 
-  Fragments find_fragments(const std::vector<double> &radius, double thickness, const std::vector<std::uint32_t> &i,
-                           const std::vector<std::uint32_t> &j, const std::vector<std::uint8_t> &state,
-                           std::uint8_t bonded)
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> intact_bond_pairs(const std::vector<std::uint32_t> &i,
+                                                                         const std::vector<std::uint32_t> &j,
+                                                                         const std::vector<std::uint8_t> &state,
+                                                                         std::uint8_t bonded)
   {
-    std::vector<double> volume(radius.size());
-    for (std::size_t p = 0; p < radius.size(); ++p)
-      volume[p] = M_PI * radius[p] * radius[p] * thickness;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
     for (std::size_t k = 0; k < i.size(); ++k)
       if (state[k] & bonded)
         bonds.emplace_back(i[k], j[k]);
-    return find_fragments(volume, bonds);
+    return bonds;
+  }
+
+  std::vector<double> disc_volumes(const std::vector<double> &radius, double thickness)
+  {
+    std::vector<double> volume(radius.size());
+    for (std::size_t p = 0; p < radius.size(); ++p)
+      volume[p] = M_PI * radius[p] * radius[p] * thickness;
+    return volume;
+  }
+
+  Fragments find_fragments(const std::vector<double> &radius, double thickness, const std::vector<std::uint32_t> &i,
+                           const std::vector<std::uint32_t> &j, const std::vector<std::uint8_t> &state,
+                           std::uint8_t bonded)
+  {
+    return find_fragments(disc_volumes(radius, thickness), intact_bond_pairs(i, j, state, bonded));
   }
 } // namespace kolsky::analysis

@@ -6,21 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace kolsky::dem
 {
-  namespace
-  {
-    std::string format_number(double v)
-    {
-      std::ostringstream s;
-      s.precision(4);
-      s << v;
-      return s.str();
-    }
-  } // namespace
-
   ContactParameters ContactParameters::granite_table3()
   {
     ContactParameters p;
@@ -196,7 +184,7 @@ namespace kolsky::dem
   {
     if (!std::isfinite(vmax2))
       throw core::RunAborted("DEM: a particle velocity became infinite or NaN at t = " +
-                             format_number(time_) + " s (time step too large or a blow-up)");
+                             core::message_number(time_) + " s (time step too large or a blow-up)");
     list_.add_travel(std::sqrt(vmax2) * dt);
     walls_.advance_prescribed(dt);
     last_dt_ = dt;
@@ -285,8 +273,8 @@ namespace kolsky::dem
   {
     const double stable = stable_time_step();
     if (!(dt > 0) || dt > stable)
-      throw core::InputError("DEM: the " + what + " " + format_number(dt) + " s exceeds the stable step " +
-                             format_number(stable) + " s (safety " + format_number(opt_.safety) + " x " +
+      throw core::InputError("DEM: the " + what + " " + core::message_number(dt) + " s exceeds the stable step " +
+                             core::message_number(stable) + " s (safety " + core::message_number(opt_.safety) + " x " +
                              stable_time_step_limiter() + ")");
   }
 

@@ -1,7 +1,7 @@
+#include <kolsky/core/input_error.h>
 #include <kolsky/dem/stable_step.h>
 
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 namespace kolsky::dem
@@ -59,14 +59,6 @@ namespace kolsky::dem
             if (v > top)
               top = v, best.limiting_class = -1, best.wall_id = in.walls.candidate_wall(k);
           }
-    }
-
-    std::string format_number(double v)
-    {
-      std::ostringstream s;
-      s.precision(4);
-      s << v;
-      return s.str();
     }
   } // namespace
 
@@ -127,6 +119,6 @@ namespace kolsky::dem
       cls = "TG (" + class_names.at(std::size_t(l.limiting_class)) + ") contacts";
     return std::string(l.rotational ? "rotational" : "translational") + " limit sqrt(" +
            (l.rotational ? "I" : "m") + "/sum k) of particle " + std::to_string(l.particle) +
-           " (radius " + format_number(in.particles.radius[l.particle]) + " m), dominated by its " + cls;
+           " (radius " + core::message_number(in.particles.radius[l.particle]) + " m), dominated by its " + cls;
   }
 } // namespace kolsky::dem

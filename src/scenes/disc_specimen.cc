@@ -163,16 +163,10 @@ namespace kolsky::scenes
                                           const CrackPatternSettings &settings, CrackReport &report)
     {
       io::Summary &S = ctx.summary;
-      const auto &p = model.particles();
-      std::vector<double> volume(p.size());
-      for (std::size_t i = 0; i < p.size(); ++i)
-        volume[i] = M_PI * p.radius[i] * p.radius[i] * model.thickness();
-      std::vector<std::pair<std::uint32_t, std::uint32_t>> bonds;
       const auto &c = model.contacts();
-      for (std::size_t k = 0; k < c.size(); ++k)
-        if (c.state[k] & dem::contact_bonded)
-          bonds.emplace_back(c.i[k], c.j[k]);
-      const auto fragments = analysis::find_fragments(volume, bonds);
+      const auto bonds = analysis::intact_bond_pairs(c.i, c.j, c.state, dem::contact_bonded);
+      const auto fragments =
+        analysis::find_fragments(analysis::disc_volumes(model.particles().radius, model.thickness()), bonds);
       S.set("fragments.count", fragments.size.size());
       S.set("fragments.largest_m3", fragments.size.empty() ? 0.0 : fragments.size.front());
       S.set("fragments.d50_m3", fragments.d50);

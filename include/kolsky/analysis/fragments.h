@@ -20,6 +20,14 @@ namespace kolsky::analysis
   Fragments find_fragments(const std::vector<double> &particle_volume,
                            const std::vector<std::pair<std::uint32_t, std::uint32_t>> &intact_bonds);
 
+  /// The contacts (i[k], j[k]) whose state[k] has the `bonded` bit, as pairs.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> intact_bond_pairs(const std::vector<std::uint32_t> &i,
+                                                                         const std::vector<std::uint32_t> &j,
+                                                                         const std::vector<std::uint8_t> &state,
+                                                                         std::uint8_t bonded);
+  /// The volume pi r^2 t of each disc of radius r and thickness t.
+  std::vector<double> disc_volumes(const std::vector<double> &radius, double thickness);
+
   /// The fragments of a bonded particle model given as its plain arrays:
   /// each particle a disc of volume pi r^2 t, the intact bonds the contacts
   /// (i[k], j[k]) whose state[k] has the `bonded` bit.

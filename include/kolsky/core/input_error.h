@@ -1,5 +1,6 @@
 #pragma once
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,15 @@ namespace kolsky::core
   public:
     using std::runtime_error::runtime_error;
   };
+
+  /// A number as messages print it: four significant digits.
+  inline std::string message_number(double v)
+  {
+    std::ostringstream s;
+    s.precision(4);
+    s << v;
+    return s.str();
+  }
 
   /// Exit codes of the kolsky executable.
   enum ExitCode : int
