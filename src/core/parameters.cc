@@ -417,6 +417,7 @@ namespace kolsky::core
     std::ifstream probe(path);
     if (!probe)
       fail(entry, "the file '" + path.string() + "' exists but cannot be read: check its permissions");
+    input_files_.push_back(path.string());
     return path.string();
   }
 

@@ -1,8 +1,11 @@
 #include <kolsky/io/results_file.h>
+#include <kolsky/io/results_folder.h>
 
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -170,7 +173,7 @@ namespace kolsky::io
     : path_(path), flush_interval_(flush_interval_seconds), last_flush_(std::chrono::steady_clock::now())
   {
     QuietHdf5 quiet;
-    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    file_ = H5Fcreate(partial_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file_ < 0)
       fail("cannot create the results file '" + path + "': check that its folder exists and is writable");
     series_group_ = check_id(H5Gcreate2(file_, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /series");
@@ -298,11 +301,28 @@ namespace kolsky::io
     return std::any_of(series_.begin(), series_.end(), [&](const auto &s) { return s->name() == name; });
   }
 
+  std::vector<std::string> ResultsFile::series_names() const
+  {
+    std::vector<std::string> names;
+    for (const auto &s : series_)
+      names.push_back(s->name());
+    return names;
+  }
+
   void ResultsFile::flush()
   {
     for (auto &s : series_)
       s->write_buffer();
     check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush " + path_);
+    // Until its first flush the file's structure is not all on disk: it
+    // takes its name only then, so that a run killed at any moment leaves
+    // no run.h5 or a readable one. HDF5 keeps writing to the renamed file.
+    if (!in_place_)
+      {
+        if (std::rename(partial_path().c_str(), path_.c_str()) != 0)
+          fail("cannot move the results file into place at '" + path_ + "'");
+        in_place_ = true;
+      }
     last_flush_ = std::chrono::steady_clock::now();
   }
 
@@ -317,12 +337,42 @@ namespace kolsky::io
 
   namespace
   {
+    herr_t note_lock_error(unsigned, const H5E_error2_t *error, void *found)
+    {
+      if (error->min_num == H5E_CANTLOCKFILE)
+        *static_cast<bool *>(found) = true;
+      return 0;
+    }
+
+    /// Whether the HDF5 call that just failed failed on the file's lock.
+    bool failed_on_file_lock()
+    {
+      bool found = false;
+      H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, note_lock_error, &found);
+      return found;
+    }
+
+    /// A run still going holds HDF5's lock on its run.h5: the message says
+    /// so, with the run's pid when its folder's lock names it.
+    [[noreturn]] void fail_on_live_file(const std::string &path)
+    {
+      const auto folder = std::filesystem::absolute(path).parent_path();
+      const auto owner = FolderLock::live_owner(folder);
+      const std::string who =
+        owner && owner->pid > 0 ? "the run with pid " + std::to_string(owner->pid) : "a run that is still going";
+      fail("'" + path + "' is still being written by " + who +
+           " (HDF5 locks the file while it writes): wait until the run ends, or read the rows flushed so far with "
+           "HDF5_USE_FILE_LOCKING=FALSE in the environment");
+    }
+
     struct ReadFile
     {
       explicit ReadFile(const std::string &path)
       {
         QuietHdf5 quiet;
         id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (id < 0 && failed_on_file_lock())
+          fail_on_live_file(path);
         if (id < 0)
           fail("cannot open '" + path + "' as an HDF5 results file");
       }

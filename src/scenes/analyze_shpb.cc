@@ -160,6 +160,8 @@ namespace kolsky::scenes
           std::cout << "warning: " << result.warning << std::endl;
       }
 
+      std::vector<std::string> series_names() const override { return {"three_wave"}; }
+
     private:
       /// The specimen gauges on the faces' clock: a sample taken at record
       /// time t belongs to face time t - t_front - L_A / c, when the stress

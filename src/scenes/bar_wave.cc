@@ -141,6 +141,13 @@ namespace kolsky::scenes
       }
 
       void run(RunContext &context) override;
+      std::vector<std::string> series_names() const override
+      {
+        std::vector<std::string> names{"energy"};
+        for (const auto &gauge : gauge_names_)
+          names.push_back("gauge_" + gauge);
+        return names;
+      }
 
     private:
       fem::BarSettings bar_;

@@ -96,6 +96,10 @@ namespace kolsky::scenes
       void declare_parameters(core::ParameterSet &prm) const override;
       void parse_parameters(const core::ParameterSet &prm) override;
       void run(RunContext &ctx) override;
+      std::vector<std::string> series_names() const override
+      {
+        return {test_ == PlatenTest::uniaxial ? "uniaxial_compression" : "brazilian"};
+      }
 
     private:
       PlatenTest test_;

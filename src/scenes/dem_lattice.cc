@@ -157,6 +157,7 @@ namespace kolsky::scenes
       }
 
       void run(RunContext &ctx) override;
+      std::vector<std::string> series_names() const override { return {"dem_energy", "dem_loading"}; }
 
     private:
       bool hex_ = true;

@@ -1,4 +1,5 @@
 #include <kolsky/core/input_error.h>
+#include <kolsky/io/results_folder.h>
 #include <kolsky/scenes/frame.h>
 #include <kolsky/scenes/scene.h>
 #include <kolsky/version.h>
@@ -8,6 +9,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -40,6 +42,7 @@ namespace kolsky::scenes
       std::filesystem::path output_folder;
       double flush_interval = 5.0;
       std::vector<std::string> csv_series;
+      bool replace_earlier_run = true;
 
       static void declare(core::ParameterSet &prm, const std::string &scene)
       {
@@ -52,13 +55,21 @@ namespace kolsky::scenes
         prm.declare("Folder", "results/" + scene, Anything(),
                     "The results folder, relative to the working directory when relative. It receives run.h5 "
                     "(parameters, time series, logs), summary.json (scalar results with units) and any "
-                    "requested fields and images. Created when missing; files of an earlier run are replaced.");
+                    "requested fields and images. Created when missing. It belongs to one run at a time: a run "
+                    "into a folder where another is going on stops with exit 2 (the run holds the lock file "
+                    ".kolsky.lock, with its pid, for as long as it runs).");
+        prm.declare("If folder holds a run", "replace", Selection("replace|refuse"),
+                    "What a run does with a folder that holds the files of an earlier run (run.h5, summary.json, "
+                    "the CSV series, checkpoints, VTU snapshots, specimen maps): replace removes them before the "
+                    "run writes anything, keeping the input files the parameters name and every other file; "
+                    "refuse stops with exit 2 and touches nothing.");
         prm.declare("Flush interval", "5", Double(0),
                     "Wall-clock seconds between flushes of run.h5. A run killed by SIGKILL keeps everything up "
                     "to the last flush; 0 flushes at every output step.");
         prm.declare("CSV series", "", Anything(),
                     "Comma-separated names of time series to export as <folder>/<series>.csv at the end of "
-                    "the run, or 'all'. `kolsky csv run.h5 SERIES` exports any series later.");
+                    "the run, or 'all'; a name the scene does not write is refused before the run. "
+                    "`kolsky csv run.h5 SERIES` exports any series later.");
       }
 
       void parse(const core::ParameterSet &prm)
@@ -72,7 +83,32 @@ namespace kolsky::scenes
         output_folder = folder;
         check_writable(prm);
         flush_interval = prm.get_double("Flush interval");
+        replace_earlier_run = prm.get("If folder holds a run") == "replace";
         csv_series = prm.get_list("CSV series");
+        for (const auto &name : csv_series)
+          prm.require(name.find_first_of("/\\") == std::string::npos && name.find("..") == std::string::npos,
+                      "CSV series",
+                      "'" + name + "' is not a series name: a CSV file goes into the results folder, named "
+                      "<series>.csv, so a name holds no '/', '\\' or '..'");
+        prm.require(csv_series.size() <= 1 || std::find(csv_series.begin(), csv_series.end(), "all") == csv_series.end(),
+                    "CSV series", "'all' alone, or names of series");
+      }
+
+      /// Every requested series is one the scene writes (known after the
+      /// scene's parameters are parsed), so that none fails after the run.
+      void check_csv_series(const core::ParameterSet &prm, const std::string &scene_name,
+                            const std::vector<std::string> &known) const
+      {
+        if (csv_series.size() == 1 && csv_series.front() == "all")
+          return;
+        std::string listed;
+        for (const auto &name : known)
+          listed += (listed.empty() ? "" : ", ") + name;
+        auto output = prm.subsection("Output");
+        for (const auto &name : csv_series)
+          prm.require(std::find(known.begin(), known.end(), name) != known.end(), "CSV series",
+                      "scene '" + scene_name + "' writes no series '" + name + "'; " +
+                        (known.empty() ? std::string("it writes none") : "expected 'all' or some of: " + listed));
       }
 
       /// The folder either exists as a writable folder, or its nearest
@@ -138,6 +174,7 @@ namespace kolsky::scenes
       prepared->prm.parse(prepared->file);
       prepared->settings.parse(prepared->prm);
       prepared->scene->parse_parameters(prepared->prm);
+      prepared->settings.check_csv_series(prepared->prm, scene_name, prepared->scene->series_names());
       return prepared;
     }
 
@@ -145,12 +182,82 @@ namespace kolsky::scenes
     {
       std::vector<std::string> names = settings.csv_series;
       if (names.size() == 1 && names.front() == "all")
-        names = io::list_series(results.path());
+        names = results.series_names();
       for (const auto &name : names)
         {
-          std::ofstream out(settings.output_folder / (name + ".csv"));
+          const auto path = settings.output_folder / (name + ".csv");
+          std::ofstream out(path);
           io::export_series_csv(results.path(), name, out);
+          if (!out.flush())
+            throw std::runtime_error("cannot write '" + path.string() + "' (disk full?)");
         }
+    }
+
+    std::string folder_owner_text(const io::FolderOwner &owner)
+    {
+      if (owner.pid <= 0)
+        return "another run that is just starting";
+      return "the run with pid " + std::to_string(owner.pid) +
+             (owner.started_utc.empty() ? "" : ", started " + owner.started_utc);
+    }
+
+    /// The earlier run's files, less those the parameters read (a restart
+    /// from the folder's own checkpoint, a specimen file saved there).
+    std::vector<std::filesystem::path> earlier_files_to_clear(const Prepared &prepared)
+    {
+      std::vector<std::filesystem::path> files;
+      for (const auto &file : io::earlier_run_files(prepared.settings.output_folder, prepared.scene->series_names()))
+        {
+          std::error_code ec;
+          const auto &inputs = prepared.prm.input_files();
+          if (std::none_of(inputs.begin(), inputs.end(),
+                           [&](const std::string &input) { return std::filesystem::equivalent(file, input, ec); }))
+            files.push_back(file);
+        }
+      return files;
+    }
+
+    /// Locks the results folder for this run and clears it of an earlier
+    /// run's files, or refuses it (another run in it, or an earlier run's
+    /// files that the parameters say to keep). InputError naming Output/Folder.
+    std::unique_ptr<io::FolderLock> claim_folder(const Prepared &prepared)
+    {
+      const core::ParameterSet &prm = prepared.prm;
+      auto output = prm.subsection("Output");
+      std::unique_ptr<io::FolderLock> lock;
+      try
+        {
+          lock = std::make_unique<io::FolderLock>(prepared.settings.output_folder);
+        }
+      catch (const io::FolderBusy &e)
+        {
+          prm.fail("Folder", "in use by " + folder_owner_text(e.owner()) +
+                               ": choose another Output/Folder, or wait until that run ends");
+        }
+      catch (const std::runtime_error &e)
+        {
+          prm.fail("Folder", std::string("cannot be claimed for this run: ") + e.what());
+        }
+      const auto earlier = earlier_files_to_clear(prepared);
+      if (!earlier.empty() && !prepared.settings.replace_earlier_run)
+        {
+          std::string names;
+          for (std::size_t i = 0; i < earlier.size() && i < 3; ++i)
+            names += (i ? ", " : "") + earlier[i].filename().string();
+          if (earlier.size() > 3)
+            names += " and " + std::to_string(earlier.size() - 3) + " more";
+          prm.fail("Folder", "holds the files of an earlier run (" + names +
+                               ") and Output/If folder holds a run = refuse: choose another Output/Folder, or "
+                               "set it to replace");
+        }
+      for (const auto &file : earlier)
+        {
+          std::error_code ec;
+          std::filesystem::remove(file, ec);
+          if (ec)
+            prm.fail("Folder", "cannot remove '" + file.string() + "' of an earlier run: " + ec.message());
+        }
+      return lock;
     }
   } // namespace
 
@@ -226,6 +333,88 @@ namespace kolsky::scenes
     }
   } // namespace
 
+  namespace
+  {
+    /// A completed run wrote exactly the series its scene announces, which
+    /// is what `Output/CSV series` was checked against.
+    Outcome check_series_written(const Scene &scene, const FrameSettings &settings, const io::ResultsFile &results)
+    {
+      std::vector<std::string> announced = scene.series_names(), written = results.series_names();
+      std::sort(announced.begin(), announced.end());
+      std::sort(written.begin(), written.end());
+      if (announced == written)
+        return {};
+      auto list = [](const std::vector<std::string> &names) {
+        std::string text;
+        for (const auto &n : names)
+          text += (text.empty() ? "" : ", ") + n;
+        return text.empty() ? std::string("none") : text;
+      };
+      return {core::exit_internal, "failed",
+              "scene '" + settings.scene + "' wrote the time series " + list(written) + " but announces " +
+                list(announced)};
+    }
+
+    /// Runs the scene into its claimed folder and writes its summary.
+    int run_and_record(const Prepared &prepared, const Invocation &invocation)
+    {
+      const FrameSettings &settings = prepared.settings;
+      const auto start = std::chrono::steady_clock::now();
+      io::Summary summary;
+      Outcome outcome;
+      try
+        {
+          io::ResultsFile results((settings.output_folder / "run.h5").string(), settings.flush_interval);
+          write_inputs(results, prepared, invocation);
+          summary.set("run.scene", settings.scene);
+          summary.set("run.kolsky_version", KOLSKY_VERSION);
+          summary.set("run.git_revision", KOLSKY_GIT_REVISION);
+          summary.set("run.threads", std::size_t(settings.threads));
+          std::cout << "kolsky " << KOLSKY_VERSION << " (" << KOLSKY_GIT_REVISION << "): scene '" << settings.scene
+                    << "', results in " << settings.output_folder.string() << std::endl;
+
+          RunContext context{results, summary, settings.output_folder, settings.threads,
+                             progress_mode_for_stderr(invocation.quiet)};
+          outcome = run_scene(*prepared.scene, context);
+          if (outcome.code == core::exit_ok)
+            outcome = check_series_written(*prepared.scene, settings, results);
+          results.flush();
+          if (outcome.code == core::exit_ok)
+            try
+              {
+                export_csv(settings, results);
+              }
+            catch (const std::exception &e)
+              {
+                outcome = {core::exit_internal, "failed", e.what()};
+              }
+          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          summary.set("run.status", outcome.status);
+          if (!outcome.reason.empty())
+            summary.set("run.stop_reason", outcome.reason);
+          summary.set("run.wall_time_s", wall);
+          results.write_text("/summary.json", summary.to_json());
+          results.flush();
+        }
+      catch (const std::exception &e)
+        {
+          std::cerr << "kolsky: error: " << e.what() << std::endl;
+          return core::exit_internal;
+        }
+      summary.write((settings.output_folder / "summary.json").string());
+
+      if (outcome.code == core::exit_input_error)
+        std::cerr << "kolsky: error: " << outcome.reason << std::endl;
+      else if (outcome.code != core::exit_ok)
+        std::cerr << "kolsky: run stopped (" << outcome.status << "): " << outcome.reason
+                  << "; what was written up to then is in " << settings.output_folder.string() << std::endl;
+      else
+        std::cout << "kolsky: done in " << summary.number("run.wall_time_s") << " s; summary in "
+                  << (settings.output_folder / "summary.json").string() << std::endl;
+      return outcome.code;
+    }
+  } // namespace
+
   int run_parameter_file(const Invocation &invocation)
   {
     const std::unique_ptr<Prepared> prepared = prepare_or_report(invocation);
@@ -248,55 +437,22 @@ namespace kolsky::scenes
                   << "': " << ec.message() << std::endl;
         return core::exit_input_error;
       }
-    std::filesystem::remove(settings.output_folder / "summary.json", ec);
+    // Held until the run has written its last file.
+    std::unique_ptr<io::FolderLock> lock;
+    try
+      {
+        lock = claim_folder(*prepared);
+      }
+    catch (const core::InputError &e)
+      {
+        std::cerr << "kolsky: error: " << e.what() << std::endl;
+        return core::exit_input_error;
+      }
 
     omp_set_num_threads(int(settings.threads));
     dealii::MultithreadInfo::set_thread_limit(settings.threads);
     install_stop_handlers();
-
-    const auto start = std::chrono::steady_clock::now();
-    io::Summary summary;
-    Outcome outcome;
-    try
-      {
-        io::ResultsFile results((settings.output_folder / "run.h5").string(), settings.flush_interval);
-        write_inputs(results, *prepared, invocation);
-        summary.set("run.scene", settings.scene);
-        summary.set("run.kolsky_version", KOLSKY_VERSION);
-        summary.set("run.git_revision", KOLSKY_GIT_REVISION);
-        summary.set("run.threads", std::size_t(settings.threads));
-        std::cout << "kolsky " << KOLSKY_VERSION << " (" << KOLSKY_GIT_REVISION << "): scene '" << settings.scene
-                  << "', results in " << settings.output_folder.string() << std::endl;
-
-        RunContext context{results, summary, settings.output_folder, settings.threads,
-                           progress_mode_for_stderr(invocation.quiet)};
-        outcome = run_scene(*prepared->scene, context);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        summary.set("run.status", outcome.status);
-        if (!outcome.reason.empty())
-          summary.set("run.stop_reason", outcome.reason);
-        summary.set("run.wall_time_s", wall);
-        results.write_text("/summary.json", summary.to_json());
-        results.flush();
-        if (outcome.code == core::exit_ok)
-          export_csv(settings, results);
-      }
-    catch (const std::exception &e)
-      {
-        std::cerr << "kolsky: error: " << e.what() << std::endl;
-        return core::exit_internal;
-      }
-    summary.write((settings.output_folder / "summary.json").string());
-
-    if (outcome.code == core::exit_input_error)
-      std::cerr << "kolsky: error: " << outcome.reason << std::endl;
-    else if (outcome.code != core::exit_ok)
-      std::cerr << "kolsky: run stopped (" << outcome.status << "): " << outcome.reason
-                << "; what was written up to then is in " << settings.output_folder.string() << std::endl;
-    else
-      std::cout << "kolsky: done in " << summary.number("run.wall_time_s") << " s; summary in "
-                << (settings.output_folder / "summary.json").string() << std::endl;
-    return outcome.code;
+    return run_and_record(*prepared, invocation);
   }
 
   int print_parameters(const std::string &scene, std::ostream &out)

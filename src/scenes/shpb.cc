@@ -80,6 +80,12 @@ namespace kolsky::scenes
       void declare_parameters(core::ParameterSet &prm) const override;
       void parse_parameters(const core::ParameterSet &prm) override;
       void run(RunContext &ctx) override;
+      std::vector<std::string> series_names() const override
+      {
+        if (s_.source.source == "none")
+          return {"gauges", "three_wave"};
+        return {"gauges", "dem", "specimen_gauges", "three_wave"};
+      }
 
     private:
       ShpbSettings s_;

@@ -67,6 +67,8 @@ namespace kolsky::scenes
                                    (ctx.output_folder / "specimen_grains.png").string());
       }
 
+      std::vector<std::string> series_names() const override { return {}; }
+
     private:
       grains::SpecimenRecipe recipe_;
       std::string file_name_;

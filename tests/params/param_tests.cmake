@@ -32,3 +32,6 @@ kolsky_scene_test(PREFIX params NAME uniaxial_disc SCENE uniaxial_compression
                   PRM ${CMAKE_SOURCE_DIR}/tests/scenes/uniaxial_compression.prm)
 kolsky_scene_test(PREFIX params NAME mineral_density_infinite SCENE specimen PRM ${good_specimen})
 kolsky_scene_test(PREFIX params NAME mineral_modulus_nan SCENE specimen PRM ${good_specimen})
+kolsky_scene_test(PREFIX params NAME csv_series_unknown SCENE analyze_shpb PRM ${good_record})
+kolsky_scene_test(PREFIX params NAME csv_series_unknown_validate SCENE analyze_shpb PRM ${good_record})
+kolsky_scene_test(PREFIX params NAME csv_series_outside_folder SCENE analyze_shpb PRM ${good_record})

@@ -67,3 +67,23 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_SOURCE_DIR}/bar_wave_fem1d.prm bar_wave ${CMAKE_CURRENT_BINARY_DIR}/progress)
   set_tests_properties(scene.progress_line PROPERTIES TIMEOUT 300)
 endif()
+
+# A results folder belongs to one run at a time, is cleared of (or refused
+# for) an earlier run's files as Output/If folder holds a run says, holds a
+# readable run.h5 whenever its run is killed, and `kolsky csv` says when its
+# run.h5 is live.
+if(dem_lattice IN_LIST KOLSKY_SCENES AND analyze_shpb IN_LIST KOLSKY_SCENES)
+  foreach(case_and_name IN ITEMS busy:second_run_refuses_a_busy_folder
+                                 reused:reused_folder_is_cleared_or_refused
+                                 early_kill:run_killed_at_start_leaves_a_readable_run_h5
+                                 live_csv:csv_of_a_live_run_names_the_lock)
+    string(REPLACE ":" ";" parts ${case_and_name})
+    list(GET parts 0 case)
+    list(GET parts 1 name)
+    add_test(NAME scene.${name}
+      COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/results_folder_test.py ${case} $<TARGET_FILE:kolsky>
+              ${CMAKE_CURRENT_SOURCE_DIR}/kill_dem_lattice.prm ${CMAKE_CURRENT_SOURCE_DIR}/analyze_shpb_synthetic.prm
+              ${CMAKE_CURRENT_BINARY_DIR}/${name})
+    set_tests_properties(scene.${name} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()

@@ -14,6 +14,7 @@ EXPECTED holds one check a line ('#' starts a comment):
     exit           CODE                 the run's exit code (default 0)
     stderr         TEXT...              stderr contains TEXT (the rest of the line)
     set            PATH=VALUE           passed as --set PATH=VALUE
+    option         --OPTION             passed as is (--validate)
 The expected values come from theory or an independent reference, never from
 an earlier output of the code itself; each file says where its numbers come
 from.
@@ -39,7 +40,7 @@ def lookup(summary, key):
 
 def main():
     kolsky, prm, expected, workdir = sys.argv[1:5]
-    checks, sets, want_exit, want_stderr = [], [], 0, []
+    checks, sets, options, want_exit, want_stderr = [], [], [], 0, []
     with open(expected) as f:
         for number, raw in enumerate(f, 1):
             line = raw.split('#', 1)[0].strip()
@@ -52,6 +53,8 @@ def main():
                 want_stderr.append(line.split(None, 1)[1])
             elif words[0] == 'set':
                 sets.append(line.split(None, 1)[1])
+            elif words[0] == 'option':
+                options.append(words[1])
             else:
                 checks.append((number, words))
 
@@ -60,6 +63,7 @@ def main():
     command = [kolsky, prm, '--set', 'Output/Folder=' + os.path.join(workdir, 'results')]
     for s in sets:
         command += ['--set', s]
+    command += options
     print('running:', ' '.join(command), flush=True)
     run = subprocess.run(command, capture_output=True, text=True)
     sys.stdout.write(run.stdout)

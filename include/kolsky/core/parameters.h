@@ -125,6 +125,9 @@ namespace kolsky::core
     /// file's folder when relative; InputError unless it exists and can be
     /// read. Returns "" when the entry is empty and `optional`.
     std::string get_input_file(const std::string &entry, bool optional = false) const;
+    /// Every file get_input_file resolved, so that clearing a reused results
+    /// folder keeps the files the run reads from it.
+    const std::vector<std::string> &input_files() const { return input_files_; }
 
     /// Throws InputError: "FILE:LINE: Sub/Entry = 'value': EXPECTED".
     [[noreturn]] void fail(const std::string &entry, const std::string &expected) const;
@@ -162,5 +165,6 @@ namespace kolsky::core
     std::map<std::string, unsigned> set_lines_; // "path/entry" -> line
     const ParameterFile *file_ = nullptr;
     const ParameterFile *preview_ = nullptr;
+    mutable std::vector<std::string> input_files_;
   };
 } // namespace kolsky::core

@@ -53,14 +53,17 @@ namespace kolsky::io
   class ResultsFile
   {
   public:
-    /// Creates (truncates) the file. Throws std::runtime_error naming the path
-    /// when it cannot be created.
+    /// Creates the file as <path>.partial, which takes the name `path` at the
+    /// first flush (replacing a file of that name). Throws std::runtime_error
+    /// naming the path when it cannot be created.
     explicit ResultsFile(const std::string &path, double flush_interval_seconds = 5.0);
     ~ResultsFile();
     ResultsFile(const ResultsFile &) = delete;
     ResultsFile &operator=(const ResultsFile &) = delete;
 
     const std::string &path() const { return path_; }
+    /// Where the file is until its first flush.
+    std::string partial_path() const { return path_ + ".partial"; }
 
     /// A UTF-8 string dataset (the prm text, a log) at an absolute path; the
     /// intermediate groups are created.
@@ -81,6 +84,8 @@ namespace kolsky::io
     /// lives as long as this file.
     TimeSeries &create_series(const std::string &name, std::vector<TimeSeries::Column> columns);
     bool has_series(const std::string &name) const;
+    /// The series created so far, in creation order.
+    std::vector<std::string> series_names() const;
 
     /// Writes buffered rows and flushes the file to disk now.
     void flush();
@@ -96,6 +101,7 @@ namespace kolsky::io
     std::chrono::steady_clock::time_point last_flush_;
     std::vector<std::unique_ptr<TimeSeries>> series_;
     std::int64_t series_group_ = -1;
+    bool in_place_ = false; ///< renamed to path_ (after the first flush)
   };
 
   /// Reads /series/<name> of an existing file and writes it as CSV with a

@@ -49,6 +49,10 @@ namespace kolsky::scenes
     /// Runs the scene. Time series go to context.results, scalar results to
     /// context.summary (keys with units). May throw core::RunAborted.
     virtual void run(RunContext &context) = 0;
+    /// The time series run() writes with the parsed parameters, by name:
+    /// `Output/CSV series` is checked against them before the run, and the
+    /// frame checks that a completed run wrote these and no others.
+    virtual std::vector<std::string> series_names() const = 0;
   };
 
   struct SceneInfo
