@@ -78,7 +78,11 @@ namespace kolsky::io
       }
     const std::string text = "pid " + std::to_string(::getpid()) + "\nstarted " + utc_now() + "\n";
     if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, text.data(), text.size(), 0) != ssize_t(text.size()))
-      throw std::runtime_error("cannot write the lock file '" + path + "': " + std::strerror(errno));
+      {
+        const int error = errno;
+        ::close(fd_);
+        throw std::runtime_error("cannot write the lock file '" + path + "': " + std::strerror(error));
+      }
   }
 
   FolderLock::~FolderLock()

@@ -42,7 +42,8 @@ namespace kolsky::scenes
       std::filesystem::path output_folder;
       double flush_interval = 5.0;
       std::vector<std::string> csv_series;
-      bool replace_earlier_run = true;
+      /// Output/If folder holds a run: replace, refuse or new.
+      std::string if_folder_holds_a_run = "replace";
 
       static void declare(core::ParameterSet &prm, const std::string &scene)
       {
@@ -58,11 +59,12 @@ namespace kolsky::scenes
                     "requested fields and images. Created when missing. It belongs to one run at a time: a run "
                     "into a folder where another is going on stops with exit 2 (the run holds the lock file "
                     ".kolsky.lock, with its pid, for as long as it runs).");
-        prm.declare("If folder holds a run", "replace", Selection("replace|refuse"),
+        prm.declare("If folder holds a run", "replace", Selection("replace|refuse|new"),
                     "What a run does with a folder that holds the files of an earlier run (run.h5, summary.json, "
                     "the CSV series, checkpoints, VTU snapshots, specimen maps): replace removes them before the "
                     "run writes anything, keeping the input files the parameters name and every other file; "
-                    "refuse stops with exit 2 and touches nothing.");
+                    "refuse stops with exit 2 and touches nothing; new takes the first of <folder>-2, "
+                    "<folder>-3, ... that holds no run, also when another run is going on in the folder.");
         prm.declare("Flush interval", "5", Double(0),
                     "Wall-clock seconds between flushes of run.h5. A run killed by SIGKILL keeps everything up "
                     "to the last flush; 0 flushes at every output step.");
@@ -83,7 +85,7 @@ namespace kolsky::scenes
         output_folder = folder;
         check_writable(prm);
         flush_interval = prm.get_double("Flush interval");
-        replace_earlier_run = prm.get("If folder holds a run") == "replace";
+        if_folder_holds_a_run = prm.get("If folder holds a run");
         csv_series = prm.get_list("CSV series");
         for (const auto &name : csv_series)
           prm.require(name.find_first_of("/\\") == std::string::npos && name.find("..") == std::string::npos,
@@ -217,13 +219,61 @@ namespace kolsky::scenes
       return files;
     }
 
-    /// Locks the results folder for this run and clears it of an earlier
-    /// run's files, or refuses it (another run in it, or an earlier run's
-    /// files that the parameters say to keep). InputError naming Output/Folder.
-    std::unique_ptr<io::FolderLock> claim_folder(const Prepared &prepared)
+    void create_folder(const core::ParameterSet &prm, const std::filesystem::path &folder)
+    {
+      std::error_code ec;
+      std::filesystem::create_directories(folder, ec);
+      if (ec)
+        prm.fail("Folder", "cannot create the results folder '" + folder.string() + "': " + ec.message());
+    }
+
+    /// Output/If folder holds a run = new: the asked folder, or the first of
+    /// <folder>-2, <folder>-3, ... that no run holds and no earlier run has
+    /// written into, which becomes the run's output folder.
+    std::unique_ptr<io::FolderLock> claim_fresh_folder(Prepared &prepared)
     {
       const core::ParameterSet &prm = prepared.prm;
       auto output = prm.subsection("Output");
+      std::filesystem::path asked = prepared.settings.output_folder.lexically_normal();
+      if (asked.filename().empty())
+        asked = asked.parent_path();
+      const unsigned tries = 1000;
+      for (unsigned n = 1; n < tries; ++n)
+        {
+          const auto folder = n == 1 ? asked : std::filesystem::path(asked.string() + "-" + std::to_string(n));
+          create_folder(prm, folder);
+          try
+            {
+              auto lock = std::make_unique<io::FolderLock>(folder);
+              prepared.settings.output_folder = folder;
+              if (earlier_files_to_clear(prepared).empty())
+                {
+                  if (n > 1)
+                    std::cout << "kolsky: '" << asked.string() << "' holds a run; this one goes to '"
+                              << folder.string() << "'" << std::endl;
+                  return lock;
+                }
+            }
+          catch (const io::FolderBusy &)
+            {
+              // held by a live run: the next name
+            }
+        }
+      prm.fail("Folder", "every folder from '" + asked.string() + "' to '" + asked.string() + "-" +
+                           std::to_string(tries - 1) + "' holds a run: choose another Output/Folder");
+    }
+
+    /// Locks the results folder for this run and clears it of an earlier
+    /// run's files, or refuses it (another run in it, or an earlier run's
+    /// files that the parameters say to keep), or takes a fresh one, as
+    /// Output/If folder holds a run says. InputError naming Output/Folder.
+    std::unique_ptr<io::FolderLock> claim_folder(Prepared &prepared)
+    {
+      if (prepared.settings.if_folder_holds_a_run == "new")
+        return claim_fresh_folder(prepared);
+      const core::ParameterSet &prm = prepared.prm;
+      auto output = prm.subsection("Output");
+      create_folder(prm, prepared.settings.output_folder);
       std::unique_ptr<io::FolderLock> lock;
       try
         {
@@ -232,14 +282,15 @@ namespace kolsky::scenes
       catch (const io::FolderBusy &e)
         {
           prm.fail("Folder", "in use by " + folder_owner_text(e.owner()) +
-                               ": choose another Output/Folder, or wait until that run ends");
+                               ": choose another Output/Folder (or set Output/If folder holds a run = new), or "
+                               "wait until that run ends");
         }
       catch (const std::runtime_error &e)
         {
           prm.fail("Folder", std::string("cannot be claimed for this run: ") + e.what());
         }
       const auto earlier = earlier_files_to_clear(prepared);
-      if (!earlier.empty() && !prepared.settings.replace_earlier_run)
+      if (!earlier.empty() && prepared.settings.if_folder_holds_a_run == "refuse")
         {
           std::string names;
           for (std::size_t i = 0; i < earlier.size() && i < 3; ++i)
@@ -429,14 +480,6 @@ namespace kolsky::scenes
         return core::exit_ok;
       }
 
-    std::error_code ec;
-    std::filesystem::create_directories(settings.output_folder, ec);
-    if (ec)
-      {
-        std::cerr << "kolsky: error: cannot create the results folder '" << settings.output_folder.string()
-                  << "': " << ec.message() << std::endl;
-        return core::exit_input_error;
-      }
     // Held until the run has written its last file.
     std::unique_ptr<io::FolderLock> lock;
     try

@@ -8,11 +8,12 @@ usage: results_folder_test.py CASE KOLSKY LONG_PRM SHORT_PRM WORKDIR
 LONG_PRM runs for minutes (it is killed or stopped by the test); SHORT_PRM
 completes in seconds. CASE is one of:
   busy        a second run into the folder of a live run exits 2 naming the
-              folder and the first run's pid, and the first run, stopped by
-              SIGINT, leaves a run.h5 with every row it had flushed
+              folder and the first run's pid (or, asked to, runs into a new
+              folder), and the first run, stopped by SIGINT, leaves a run.h5
+              with every row it had flushed
   reused      a folder holding an earlier run's files is cleared of them
-              (replace, the default; the user's own files stay), or refused
-              untouched (refuse)
+              (replace, the default; the user's own files stay), refused
+              untouched (refuse), or left for a new folder beside it (new)
   early_kill  SIGKILL at several instants just after run.h5 appears leaves a
               run.h5 that opens in h5py
   live_csv    `kolsky csv` on a live run.h5 says that the run still writes it
@@ -83,8 +84,12 @@ def busy(kolsky, long_prm, short_prm, workdir, failures):
     for text in ('Output/Folder', folder, 'pid %d' % first.pid, 'choose another Output/Folder'):
         if text not in err:
             failures.append('the second run\'s message lacks %r' % text)
+    code, out, err = run(kolsky, short_prm, folder, 'Output/If folder holds a run=new')
+    print('a run asked for a new folder: exit %d: %s' % (code, out.strip().splitlines()[0] if out.strip() else err))
+    if code != 0 or not os.path.exists(os.path.join(folder + '-2', 'summary.json')):
+        failures.append('a run asked for a new folder: exit %d, no %s-2/summary.json: %s' % (code, folder, err))
     if first.poll() is not None:
-        failures.append('the first run ended (exit %d) when the second started' % first.returncode)
+        failures.append('the first run ended (exit %d) when the others started' % first.returncode)
     if os.path.getsize(h5) < size_before:
         failures.append('run.h5 shrank from %d to %d bytes' % (size_before, os.path.getsize(h5)))
     time.sleep(0.5)
@@ -126,6 +131,10 @@ def reused(kolsky, long_prm, short_prm, workdir, failures):
     after = contents()
     if after != before:
         failures.append('refuse changed the folder: %s -> %s' % (sorted(before), sorted(after)))
+
+    code, _, err = run(kolsky, short_prm, folder, 'Output/If folder holds a run=new')
+    if code != 0 or contents() != before or not os.path.exists(os.path.join(folder + '-2', 'run.h5')):
+        failures.append('new: exit %d (%s); expected the run in %s-2 and the folder untouched' % (code, err, folder))
 
     code, _, err = run(kolsky, short_prm, folder)
     if code != 0:
