@@ -34,15 +34,15 @@ os.environ['HDF5_USE_FILE_LOCKING'] = 'FALSE'
 import h5py  # noqa: E402
 
 
-def start(kolsky, prm, folder, *sets):
+def start(kolsky, prm, folder, *sets, env=KOLSKY_ENV):
     command = [kolsky, prm, '--quiet', '--set', 'Output/Folder=' + folder]
     for s in sets:
         command += ['--set', s]
-    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=KOLSKY_ENV)
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
 
 
-def run(kolsky, prm, folder, *sets):
-    process = start(kolsky, prm, folder, *sets)
+def run(kolsky, prm, folder, *sets, env=KOLSKY_ENV):
+    process = start(kolsky, prm, folder, *sets, env=env)
     out, err = process.communicate(timeout=300)
     return process.returncode, out.decode(), err.decode()
 
@@ -52,7 +52,7 @@ def rows(h5):
     try:
         with h5py.File(h5, 'r') as f:
             return {name: min(c.shape[0] for c in group.values()) for name, group in f['series'].items()}
-    except (OSError, KeyError, ValueError):
+    except (OSError, KeyError, ValueError, RuntimeError):
         return None
 
 
@@ -75,15 +75,17 @@ def busy(kolsky, long_prm, short_prm, workdir, failures):
         failures.append('the first run wrote no rows: %s' % first.communicate()[1].decode())
         return
     size_before = os.path.getsize(h5)
-    code, _, err = run(kolsky, short_prm, folder)
-    print('second run: exit %d: %s' % (code, err.strip()))
-    if code != 2:
-        failures.append('the second run exited %d, expected 2' % code)
-    if len(err.strip().splitlines()) != 1:
-        failures.append('the second run printed %d lines on stderr, expected one' % len(err.strip().splitlines()))
-    for text in ('Output/Folder', folder, 'pid %d' % first.pid, 'choose another Output/Folder'):
-        if text not in err:
-            failures.append('the second run\'s message lacks %r' % text)
+    # with HDF5's own file lock, and without it (what readers are told to set)
+    for env in (KOLSKY_ENV, dict(KOLSKY_ENV, HDF5_USE_FILE_LOCKING='FALSE')):
+        code, _, err = run(kolsky, short_prm, folder, env=env)
+        print('second run: exit %d: %s' % (code, err.strip()))
+        if code != 2:
+            failures.append('the second run exited %d, expected 2' % code)
+        if len(err.strip().splitlines()) != 1:
+            failures.append('the second run printed %d lines on stderr, expected one' % len(err.strip().splitlines()))
+        for text in ('Output/Folder', folder, 'pid %d' % first.pid, 'choose another Output/Folder'):
+            if text not in err:
+                failures.append('the second run\'s message lacks %r' % text)
     code, out, err = run(kolsky, short_prm, folder, 'Output/If folder holds a run=new')
     print('a run asked for a new folder: exit %d: %s' % (code, out.strip().splitlines()[0] if out.strip() else err))
     if code != 0 or not os.path.exists(os.path.join(folder + '-2', 'summary.json')):
