@@ -38,6 +38,8 @@ namespace
         << "                                                 (SETUP.prm: `kolsky --print-params analyze_shpb`)\n"
         << "  kolsky bench dem [--particles N] [--steps S] [--threads T]\n"
         << "                                                 DEM step speed on a bonded hexagonal lattice\n"
+        << "  kolsky bench particle-bar [--particles N] [--steps S] [--threads T]\n"
+        << "                                                 particle-bar step speed against memory speed\n"
         << "  kolsky bench fem [--model M] [--order P] [--cells N] [--steps S] [--threads T]\n"
         << "                                                 FEM bar stiffness: sparse matrix against matrix-free\n"
         << "  kolsky --version | --help\n"
@@ -103,16 +105,19 @@ namespace
   int bench(const std::vector<std::string> &args)
   {
     if (args.size() < 2)
-      return usage_error("bench takes a module name: dem, fem");
+      return usage_error("bench takes a benchmark name: dem, particle-bar, fem");
     int error = 0;
 #if KOLSKY_HAVE_DEM
-    if (args[1] == "dem")
+    if (args[1] == "dem" || args[1] == "particle-bar")
       {
         kolsky::dem::BenchmarkOptions options;
+        const bool bar = args[1] == "particle-bar";
+        if (bar)
+          options.particles = 1'875'000, options.steps = 200; // the paper's incident bar
         for (std::size_t i = 2; i < args.size(); i += 2)
           {
             unsigned long value = 0;
-            if (!positive_value("dem", args, i, value, error))
+            if (!positive_value(args[1], args, i, value, error))
               return error;
             if (args[i] == "--particles")
               options.particles = value;
@@ -121,9 +126,13 @@ namespace
             else if (args[i] == "--threads")
               options.threads = unsigned(value);
             else
-              return usage_error("bench dem: unknown option '" + args[i] + "'; expected --particles, --steps or --threads");
+              return usage_error("bench " + args[1] + ": unknown option '" + args[i] +
+                                 "'; expected --particles, --steps or --threads");
           }
-        kolsky::dem::run_benchmark(options, std::cout);
+        if (bar)
+          kolsky::dem::run_particle_bar_benchmark(options, std::cout);
+        else
+          kolsky::dem::run_benchmark(options, std::cout);
         return kolsky::core::exit_ok;
       }
 #endif
@@ -166,7 +175,7 @@ namespace
         return kolsky::core::exit_ok;
       }
 #endif
-    return usage_error("bench: no benchmark '" + args[1] + "' in this build; expected: dem, fem");
+    return usage_error("bench: no benchmark '" + args[1] + "' in this build; expected: dem, particle-bar, fem");
   }
 
   int export_csv(const std::vector<std::string> &args)

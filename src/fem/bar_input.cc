@@ -24,9 +24,11 @@ namespace kolsky::fem
                          const Options &options)
   {
     auto s = prm.subsection(subsection);
-    prm.declare("Model", to_string(d.model), Selection("fem1d|fem2d|axisymmetric"),
+    const std::string models = "fem1d|fem2d|axisymmetric" + (options.other_models.empty() ? "" : "|" + options.other_models);
+    prm.declare("Model", to_string(d.model), Selection(models),
                 "fem1d: elementary rod on a 1D mesh; fem2d: plane-stress strip of width = diameter "
-                "(Rayleigh-Lamb dispersion); axisymmetric: round bar in r-z (Pochhammer-Chree dispersion).");
+                "(Rayleigh-Lamb dispersion); axisymmetric: round bar in r-z (Pochhammer-Chree dispersion)" +
+                  (options.other_models_help.empty() ? std::string(".") : "; " + options.other_models_help + "."));
     prm.declare("Cross section", to_string(d.cross_section), Selection("strip|round"),
                 "Area convention: strip, A = diameter x thickness; round, A = pi d^2/4 (for fem2d the strip "
                 "then has the equivalent thickness pi d/4; axisymmetric is always round).");

@@ -198,33 +198,50 @@ namespace kolsky::fem
         v /= double(n);
   }
 
+  namespace
+  {
+    // `speed` the phase velocity at f (Hz), `long_wave` its low-frequency
+    // value, which sizes the padding
+    template <class Speed>
+    std::vector<double> propagate_with(const std::vector<double> &signal, double dt, double distance,
+                                       double long_wave, const Speed &speed)
+    {
+      // the padding holds the slowest group arrivals of the returned window
+      std::size_t n = 1;
+      while (n < 4 * signal.size() + std::size_t(4.0 * distance / (long_wave * dt)))
+        n <<= 1;
+      std::vector<std::complex<double>> x(n, 0.0);
+      for (std::size_t i = 0; i < signal.size(); ++i)
+        x[i] = signal[i];
+      fft(x, false);
+      for (std::size_t k = 0; k < n; ++k)
+        {
+          const double kk = k <= n / 2 ? double(k) : double(k) - double(n);
+          const double omega = 2 * M_PI * kk / (n * dt);
+          if (k == 0)
+            continue;
+          const double phase = -omega * distance / speed(omega / (2 * M_PI));
+          x[k] *= std::complex<double>(std::cos(phase), std::sin(phase));
+        }
+      if (n % 2 == 0)
+        x[n / 2] = std::complex<double>(std::real(x[n / 2]) * std::cos(-M_PI / dt * distance / speed(0.5 / dt)), 0.0);
+      fft(x, true);
+      std::vector<double> out(signal.size());
+      for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = std::real(x[i]);
+      return out;
+    }
+  } // namespace
+
   std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
                                 const DispersionCurve &curve)
   {
-    // the padding holds the slowest group arrivals of the returned window
-    std::size_t n = 1;
-    while (n < 4 * signal.size() + std::size_t(4.0 * distance / (curve.c0() * dt)))
-      n <<= 1;
-    std::vector<std::complex<double>> x(n, 0.0);
-    for (std::size_t i = 0; i < signal.size(); ++i)
-      x[i] = signal[i];
-    fft(x, false);
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      const double kk = k <= n / 2 ? double(k) : double(k) - double(n);
-      const double omega = 2 * M_PI * kk / (n * dt);
-      if (k == 0)
-        continue;
-      const double phase = -omega * distance / curve.phase_velocity(omega / (2 * M_PI));
-      x[k] *= std::complex<double>(std::cos(phase), std::sin(phase));
-    }
-    if (n % 2 == 0)
-      x[n / 2] = std::complex<double>(std::real(x[n / 2]) * std::cos(
-                   -M_PI / dt * distance / curve.phase_velocity(0.5 / dt)), 0.0);
-    fft(x, true);
-    std::vector<double> out(signal.size());
-    for (std::size_t i = 0; i < out.size(); ++i)
-      out[i] = std::real(x[i]);
-    return out;
+    return propagate_with(signal, dt, distance, curve.c0(), [&](double f) { return curve.phase_velocity(f); });
+  }
+
+  std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
+                                const std::function<double(double)> &phase_velocity)
+  {
+    return propagate_with(signal, dt, distance, phase_velocity(0.0), phase_velocity);
   }
 } // namespace kolsky::fem

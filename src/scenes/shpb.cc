@@ -92,7 +92,7 @@ namespace kolsky::scenes
       incident.degree = 1;
       fem::BarSettings transmitted = incident;
       transmitted.length = 0.75;
-      const fem::BarInput::Options options{false, false};
+      const fem::BarInput::Options options{false, false, {}, {}};
       fem::BarInput::declare(prm, "Incident bar", incident, options);
       fem::BarInput::declare(prm, "Transmitted bar", transmitted, options);
       fem::PulseInput::declare(prm);
@@ -153,7 +153,7 @@ namespace kolsky::scenes
 
     void ShpbScene::parse_parameters(const core::ParameterSet &prm)
     {
-      const fem::BarInput::Options options{false, false};
+      const fem::BarInput::Options options{false, false, {}, {}};
       s_.incident = fem::BarInput::parse(prm, "Incident bar", "incident", options);
       s_.transmitted = fem::BarInput::parse(prm, "Transmitted bar", "transmitted", options);
       s_.pulse = fem::PulseInput::parse(prm);

@@ -32,3 +32,6 @@ kolsky_scene_test(PREFIX params NAME uniaxial_disc SCENE uniaxial_compression
                   PRM ${CMAKE_SOURCE_DIR}/tests/scenes/uniaxial_compression.prm)
 kolsky_scene_test(PREFIX params NAME mineral_density_infinite SCENE specimen PRM ${good_specimen})
 kolsky_scene_test(PREFIX params NAME mineral_modulus_nan SCENE specimen PRM ${good_specimen})
+set(good_particle_bar ${CMAKE_SOURCE_DIR}/tests/scenes/bar_wave_particles.prm)
+kolsky_scene_test(PREFIX params NAME bar_model_unknown SCENE bar_wave PRM ${good_particle_bar})
+kolsky_scene_test(PREFIX params NAME particle_radius_too_large SCENE bar_wave PRM ${good_particle_bar})

@@ -19,6 +19,10 @@ namespace kolsky::fem
     {
       bool thickness = true;      ///< declare "Thickness" (else the scene sets it)
       bool end_conditions = true; ///< declare "Far end" and "Loaded end absorbs after pulse"
+      /// Further choices of "Model" that the caller builds itself ("a|b"), and
+      /// their help; parse() is then for the FE models only.
+      std::string other_models;
+      std::string other_models_help;
     };
     static void declare(core::ParameterSet &prm, const std::string &subsection, const BarSettings &defaults,
                         const Options &options);

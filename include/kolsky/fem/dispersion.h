@@ -1,6 +1,7 @@
 #pragma once
 
 #include <complex>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -64,4 +65,7 @@ namespace kolsky::fem
   /// nothing wraps around within the returned samples (as many as the input).
   std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
                                 const DispersionCurve &curve);
+  /// The same for any phase velocity c_p(f) (f in Hz, c_p in m/s).
+  std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
+                                const std::function<double(double)> &phase_velocity);
 } // namespace kolsky::fem
