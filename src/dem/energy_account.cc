@@ -9,7 +9,7 @@ namespace kolsky::dem
     double w = initial_energy + held_dof_work;
     for (double v : wall_work)
       w += v;
-    return w;
+    return w + external_work;
   }
 
   double Energies::residual() const
@@ -82,7 +82,7 @@ namespace kolsky::dem
 
   void EnergyAccount::restart(double energy_now)
   {
-    slip = local_damping = viscous_damping = broken = held_work = 0;
+    slip = local_damping = viscous_damping = broken = held_work = external_work = 0;
     initial = energy_now;
     started = true;
   }
@@ -95,6 +95,7 @@ namespace kolsky::dem
     e.broken_bond_energy   = broken;
     e.initial_energy       = initial;
     e.held_dof_work        = held_work;
+    e.external_work        = external_work;
   }
 
   std::size_t EnergyAccount::bytes() const

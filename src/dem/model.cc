@@ -165,6 +165,13 @@ namespace kolsky::dem
       }
   }
 
+  void Model::add_force(std::size_t q, Vec2 force, double moment)
+  {
+    p_.fx.at(q) += force.x;
+    p_.fy[q] += force.y;
+    p_.moment[q] += moment;
+  }
+
   void Model::half_kick(double dt) { kick(dt, false); }
 
   void Model::half_kick_and_drift(double dt) { kick(dt, true); }

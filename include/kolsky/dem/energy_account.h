@@ -26,6 +26,7 @@ namespace kolsky::dem
     double broken_bond_energy    = 0; ///< strain energy released by broken bonds
     double initial_energy        = 0; ///< kinetic + strain energy when the account started
     double held_dof_work         = 0; ///< work done on particles through prescribed-velocity dofs
+    double external_work         = 0; ///< work of the forces a coupling adds (Model::add_force)
     std::vector<double> wall_work;    ///< work done on the particles by each wall
     double input_work() const;
     double residual() const;
@@ -40,6 +41,7 @@ namespace kolsky::dem
   public:
     // the counters the steps add to [J]
     double slip = 0, local_damping = 0, viscous_damping = 0, broken = 0, initial = 0, held_work = 0;
+    double external_work = 0;
     bool started = false;
 
     /// Keeps the list of held particles in step with particle p's fixity

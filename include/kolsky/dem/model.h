@@ -116,6 +116,15 @@ namespace kolsky::dem
     /// Number of particles touching the wall.
     std::size_t wall_contact_count(std::size_t id) const;
 
+    // ---- forces from outside ------------------------------------------
+    /// Adds a force [N] and a moment [N m] on particle p to the resultant of
+    /// the last compute_forces(), for the closing half kick: the contact
+    /// forces of a coupling (coupling/particle_bar_coupling.h).
+    void add_force(std::size_t p, Vec2 force, double moment = 0.0);
+    /// Work [J] done on the particles by the forces given through add_force,
+    /// as the coupling integrates it; the energy account counts it as input.
+    void add_external_work(double work) { account_.external_work += work; }
+
     // ---- time stepping -------------------------------------------------
     /// safety x min over particles of sqrt(m / sum(k_n + k_s)) and
     /// sqrt(I / sum k_rot), over all present contacts, bonds and walls [s].

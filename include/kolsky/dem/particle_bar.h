@@ -154,6 +154,8 @@ namespace kolsky::dem
     const std::vector<double> &uy() const { return uy_; }
     const std::vector<double> &rotation() const { return th_; }
     const std::vector<double> &vx_half() const { return vx_; }
+    const std::vector<double> &vy_half() const { return vy_; }
+    const std::vector<double> &omega_half() const { return om_; }
     /// Velocity of a disk at the current time (the half-step velocity less
     /// half a step of its forces), m/s.
     std::array<double, 2> velocity(std::size_t particle) const;

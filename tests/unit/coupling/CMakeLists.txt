@@ -1,1 +1,2 @@
 kolsky_unit_test(NAME test_coupling SOURCES bar_coupling_test.cc DEPENDS kolsky_coupling)
+kolsky_unit_test(NAME test_particle_bar_coupling SOURCES particle_bar_coupling_test.cc DEPENDS kolsky_coupling)
