@@ -1,4 +1,5 @@
 #include <kolsky/core/input_error.h>
+#include <kolsky/dem/contact_law.h>
 #include <kolsky/dem/particle_bar.h>
 
 #include <algorithm>
@@ -23,7 +24,7 @@ namespace kolsky::dem
     {
       double knb, knc, ksb, krot, r;
 
-      double normal(double dn) const { return knb * dn + knc * std::min(dn, 0.0); }
+      double normal(double dn) const { return knb * dn + knc * min_of(dn, 0.0); }
 
       PairForces horizontal(double uxi, double uyi, double thi, double uxj, double uyj, double thj) const
       {
@@ -39,7 +40,7 @@ namespace kolsky::dem
       }
       double energy(double dn, double ds, double dth) const
       {
-        const double c = std::min(dn, 0.0);
+        const double c = min_of(dn, 0.0);
         return 0.5 * (knb * dn * dn + knc * c * c + ksb * ds * ds + krot * dth * dth);
       }
     };
@@ -259,9 +260,11 @@ namespace kolsky::dem
   }
 
   /// The forces of the horizontal pairs (c, c+1) of every row: the first
-  /// disk's go to (fx, fy, fm), the second's to (cx, cy, cm).
-  void ParticleBar::horizontal_pairs(std::size_t c, double *fx, double *fy, double *fm, double *cx, double *cy,
-                                     double *cm, bool add) const
+  /// disk's are added to (fx, fy, fm) when Add, the second's go to (cx, cy, cm).
+  template <bool Add>
+  void ParticleBar::horizontal_pairs(std::size_t c, double *__restrict fx, double *__restrict fy,
+                                     double *__restrict fm, double *__restrict cx, double *__restrict cy,
+                                     double *__restrict cm) const
   {
     const PairLaw law = pair_law(lattice_);
     const std::size_t ny = layout_.rows, a = c * ny, b = a + ny;
@@ -270,7 +273,7 @@ namespace kolsky::dem
     for (std::size_t j = 0; j < ny; ++j)
       {
         const PairForces p = law.horizontal(ux[a + j], uy[a + j], th[a + j], ux[b + j], uy[b + j], th[b + j]);
-        if (add)
+        if constexpr (Add)
           {
             fx[j] += p.fx_i;
             fy[j] += p.fy_i;
@@ -282,37 +285,40 @@ namespace kolsky::dem
       }
   }
 
-  void ParticleBar::vertical_pairs(std::size_t c, double *fx, double *fy, double *fm, double *px, double *py,
-                                   double *pm) const
+  void ParticleBar::vertical_pairs(std::size_t c, VerticalBuffers &buf, double *__restrict fx, double *__restrict fy,
+                                   double *__restrict fm) const
   {
     const PairLaw law = pair_law(lattice_);
-    const std::size_t ny = layout_.rows, a = c * ny;
+    const std::size_t ny = layout_.rows, a = c * ny, pairs = ny - 1;
     const double *__restrict ux = ux_.data() + a, *__restrict uy = uy_.data() + a, *__restrict th = th_.data() + a;
-    // the pair (j, j+1) into slot j of the first disk's and of the second's
-    // buffers, then summed in row order: below first, then above
-    const std::size_t pairs = ny - 1;
+    double *__restrict bx = buf.below_x, *__restrict by = buf.below_y, *__restrict bm = buf.below_m;
+    double *__restrict px = buf.above_x, *__restrict py = buf.above_y, *__restrict pm = buf.above_m;
+    // the pair (j, j+1) into slot j of the lower disk's and of the upper
+    // disk's buffers, then summed in row order: the pair below first
 #pragma omp simd
     for (std::size_t j = 0; j < pairs; ++j)
       {
         const PairForces p = law.vertical(ux[j], uy[j], th[j], ux[j + 1], uy[j + 1], th[j + 1]);
-        fx[ny + j] = p.fx_i;
-        fy[ny + j] = p.fy_i;
-        fm[ny + j] = p.m_i;
+        bx[j] = p.fx_i;
+        by[j] = p.fy_i;
+        bm[j] = p.m_i;
         px[j] = p.fx_j;
         py[j] = p.fy_j;
         pm[j] = p.m_j;
       }
-    for (std::size_t j = 1; j < ny; ++j)
+#pragma omp simd
+    for (std::size_t j = 0; j < pairs; ++j)
       {
-        fx[j] += px[j - 1];
-        fy[j] += py[j - 1];
-        fm[j] += pm[j - 1];
+        fx[j + 1] += px[j];
+        fy[j + 1] += py[j];
+        fm[j + 1] += pm[j];
       }
-    for (std::size_t j = 0; j + 1 < ny; ++j)
+#pragma omp simd
+    for (std::size_t j = 0; j < pairs; ++j)
       {
-        fx[j] += fx[ny + j];
-        fy[j] += fy[ny + j];
-        fm[j] += fm[ny + j];
+        fx[j] += bx[j];
+        fy[j] += by[j];
+        fm[j] += bm[j];
       }
   }
 
@@ -324,12 +330,13 @@ namespace kolsky::dem
     const bool is_end = c == 0 || c + 1 == nx;
     if (!is_end)
       {
+        const double dt_m = dt / m, dt_I = dt / I;
 #pragma omp simd
         for (std::size_t j = 0; j < ny; ++j)
           {
-            vx[j] += dt * fx[j] / m;
-            vy[j] += dt * fy[j] / m;
-            om[j] += dt * fm[j] / I;
+            vx[j] += dt_m * fx[j];
+            vy[j] += dt_m * fy[j];
+            om[j] += dt_I * fm[j];
           }
         return;
       }
@@ -377,24 +384,22 @@ namespace kolsky::dem
   {
     const std::size_t ny = layout_.rows, nx = layout_.columns;
     scratch.resize(12 * ny);
-    double *fx = scratch.data(), *fy = fx + 2 * ny, *fm = fy + 2 * ny; // 2 ny each: the second half is a buffer
-    double *cx = fm + 2 * ny, *cy = cx + ny, *cm = cy + ny, *px = cm + ny, *py = px + ny, *pm = py + ny;
+    double *fx = scratch.data(), *fy = fx + ny, *fm = fy + ny, *cx = fm + ny, *cy = cx + ny, *cm = cy + ny;
+    VerticalBuffers buf{cm + ny, cm + 2 * ny, cm + 3 * ny, cm + 4 * ny, cm + 5 * ny, cm + 6 * ny};
     // the carry of the pair left of the run, by the same arithmetic as in
     // the run that holds its left column (zero at the bar's end)
     if (first > 0)
-      horizontal_pairs(first - 1, fx, fy, fm, cx, cy, cm, false);
+      horizontal_pairs<false>(first - 1, fx, fy, fm, cx, cy, cm);
     else
       std::fill(cx, cx + 3 * ny, 0.0);
     for (std::size_t c = first; c < last; ++c)
       {
         if (c + 1 < last && !drifted_[c + 1])
           drift_column(c + 1);
-        std::copy(cx, cx + ny, fx);
-        std::copy(cy, cy + ny, fy);
-        std::copy(cm, cm + ny, fm);
+        std::copy(cx, cx + 3 * ny, fx); // fx, fy, fm from cx, cy, cm
         if (c + 1 < nx)
-          horizontal_pairs(c, fx, fy, fm, cx, cy, cm, true);
-        vertical_pairs(c, fx, fy, fm, px, py, pm);
+          horizontal_pairs<true>(c, fx, fy, fm, cx, cy, cm);
+        vertical_pairs(c, buf, fx, fy, fm);
         kick_column(c, t, fx, fy, fm);
       }
   }

@@ -202,9 +202,13 @@ namespace kolsky::dem
     double pulse_force(double t) const; // per disk of column 0, +x
     std::array<double, 2> dashpot_coefficients(unsigned end, unsigned row) const;
     void drift_column(std::size_t c);
-    void horizontal_pairs(std::size_t c, double *fx, double *fy, double *fm, double *cx, double *cy, double *cm,
-                          bool add) const;
-    void vertical_pairs(std::size_t c, double *fx, double *fy, double *fm, double *px, double *py, double *pm) const;
+    template <bool Add>
+    void horizontal_pairs(std::size_t c, double *fx, double *fy, double *fm, double *cx, double *cy, double *cm) const;
+    struct VerticalBuffers
+    {
+      double *below_x, *below_y, *below_m, *above_x, *above_y, *above_m;
+    };
+    void vertical_pairs(std::size_t c, VerticalBuffers &buf, double *fx, double *fy, double *fm) const;
     void kick_column(std::size_t c, double t, const double *fx, const double *fy, const double *fm);
     void sweep(std::size_t first, std::size_t last, double t, std::vector<double> &scratch);
 
