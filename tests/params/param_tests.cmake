@@ -35,3 +35,6 @@ kolsky_scene_test(PREFIX params NAME mineral_modulus_nan SCENE specimen PRM ${go
 kolsky_scene_test(PREFIX params NAME csv_series_unknown SCENE analyze_shpb PRM ${good_record})
 kolsky_scene_test(PREFIX params NAME csv_series_unknown_validate SCENE analyze_shpb PRM ${good_record})
 kolsky_scene_test(PREFIX params NAME csv_series_outside_folder SCENE analyze_shpb PRM ${good_record})
+set(good_particle_bar ${CMAKE_SOURCE_DIR}/tests/scenes/bar_wave_particles.prm)
+kolsky_scene_test(PREFIX params NAME bar_model_unknown SCENE bar_wave PRM ${good_particle_bar})
+kolsky_scene_test(PREFIX params NAME particle_radius_too_large SCENE bar_wave PRM ${good_particle_bar})
