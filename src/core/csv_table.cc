@@ -204,6 +204,10 @@ namespace kolsky::core
         if (count < layout.minimum_columns)
           throw InputError(where + ": " + plural(count, "column") + ": expected at least " +
                            std::to_string(layout.minimum_columns) + meaning);
+        if (layout.maximum_columns > 0 && count > layout.maximum_columns)
+          throw InputError(where + ": " + plural(count, "field") + ": expected " +
+                           std::to_string(layout.maximum_columns) + meaning +
+                           " (a field beyond them would be ignored: remove it)");
         return;
       }
     const bool named = !header_.empty();

@@ -79,6 +79,9 @@ namespace kolsky::core
 
   ParameterFile ParameterFile::read(const std::string &path)
   {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+      throw InputError(path + ": this is a folder, not a parameter file: give the .prm file to run");
     std::ifstream in(path);
     if (!in)
       throw InputError(path + ": cannot read the parameter file: check the path and its permissions");
@@ -94,6 +97,11 @@ namespace kolsky::core
     ParameterFile file;
     file.name_ = name;
     file.text_ = text;
+    // A UTF-8 byte order mark, which some editors put first, is no part of
+    // the first statement.
+    const std::string byte_order_mark = "\xEF\xBB\xBF";
+    if (file.text_.compare(0, byte_order_mark.size(), byte_order_mark) == 0)
+      file.text_.erase(0, byte_order_mark.size());
     file.directory_ = std::filesystem::current_path();
     file.scan();
     return file;
@@ -110,6 +118,10 @@ namespace kolsky::core
       {
         ++number;
         const unsigned line_number = number;
+        // A NUL byte would end every message that quotes the line.
+        if (raw.find('\0') != std::string::npos)
+          throw InputError(name_ + ":" + std::to_string(line_number) +
+                           ": the line holds a NUL byte: expected a text file (save it as plain text)");
         // A trailing backslash continues the statement on the next line.
         std::string line = raw.substr(0, raw.find('#'));
         while (!trim(line).empty() && trim(line).back() == '\\' && std::getline(in, raw))
@@ -330,9 +342,14 @@ namespace kolsky::core
     return name + ":" + std::to_string(it->second);
   }
 
+  std::string ParameterSet::setting(const std::string &entry) const
+  {
+    return location(entry) + ": " + qualified(entry) + " = '" + prm_.get(entry) + "'";
+  }
+
   void ParameterSet::fail(const std::string &entry, const std::string &expected) const
   {
-    throw InputError(location(entry) + ": " + qualified(entry) + " = '" + prm_.get(entry) + "': " + expected);
+    throw InputError(setting(entry) + ": " + expected);
   }
 
   std::string ParameterSet::get(const std::string &entry) const
@@ -342,7 +359,16 @@ namespace kolsky::core
 
   double ParameterSet::get_double(const std::string &entry) const
   {
-    const double v = prm_.get_double(entry);
+    double v = 0;
+    try
+      {
+        v = prm_.get_double(entry);
+      }
+    catch (const dealii::ExceptionBase &)
+      {
+        // The pattern takes 1e-400, which no double holds.
+        fail(entry, "expected a number a double holds (magnitude between 2.2e-308 and 1.8e308, or 0)");
+      }
     require(std::isfinite(v), entry, "expected a finite number");
     return v;
   }

@@ -7,7 +7,9 @@
 #include <kolsky/core/input_error.h>
 #include <kolsky/fem/largest_eigenvalue.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -90,6 +92,18 @@ namespace kolsky::fem
     return StiffnessOperator::matrix_free;
   }
 
+  BarCellCount bar_cell_count(const BarSettings &s)
+  {
+    BarCellCount count;
+    count.along = std::max(1.0, std::round(s.length / s.element_size));
+    if (s.model != BarModel::fem1d)
+      {
+        const double width = s.model == BarModel::axisymmetric ? 0.5 * s.diameter : s.diameter;
+        count.across = s.lateral_cells > 0 ? double(s.lateral_cells) : std::max(1.0, std::round(width / s.element_size));
+      }
+    return count;
+  }
+
   // ------------------------------------------------------------------- Bar
   namespace
   {
@@ -108,6 +122,10 @@ namespace kolsky::fem
         fail("the strip convention needs a positive thickness");
       if (!(s.safety_factor > 0.0 && s.safety_factor <= 1.0))
         fail("the safety factor must lie in (0, 1]");
+      // deal.II counts cells in unsigned int.
+      if (!(bar_cell_count(s).total() < double(std::numeric_limits<unsigned>::max())))
+        fail("the element size " + std::to_string(s.element_size) + " m gives " +
+             std::to_string(bar_cell_count(s).total()) + " cells, more than a mesh can count");
     }
   } // namespace
 

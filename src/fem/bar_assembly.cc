@@ -126,7 +126,8 @@ namespace kolsky::fem
     void MeshedBar<dim>::make_mesh()
     {
       const BarSettings &s = settings_;
-      const unsigned nx = std::max(1u, unsigned(std::lround(s.length / s.element_size)));
+      const BarCellCount count = bar_cell_count(s);
+      const auto nx = unsigned(count.along);
       if constexpr (dim == 1)
         {
           GridGenerator::subdivided_hyper_rectangle(tria_, std::vector<unsigned>{nx}, Point<1>(0.0),
@@ -137,8 +138,7 @@ namespace kolsky::fem
         {
           const bool axi = s.model == BarModel::axisymmetric;
           const double width = axi ? 0.5 * s.diameter : s.diameter;
-          const unsigned ny =
-            s.lateral_cells > 0 ? s.lateral_cells : std::max(1u, unsigned(std::lround(width / s.element_size)));
+          const auto ny = unsigned(count.across);
           GridGenerator::subdivided_hyper_rectangle(tria_, std::vector<unsigned>{nx, ny},
                                                     Point<2>(0.0, axi ? 0.0 : -0.5 * width),
                                                     Point<2>(s.length, axi ? width : 0.5 * width));

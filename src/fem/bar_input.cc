@@ -18,6 +18,27 @@ namespace kolsky::fem
       out << v;
       return out.str();
     }
+
+    /// A mesh neither too coarse to mean anything nor too large to hold:
+    /// at least min_bar_cells_along cells along the bar and at most
+    /// max_bar_cells in all, counted before any is made.
+    void check_mesh_size(const core::ParameterSet &prm, const BarSettings &bar)
+    {
+      const BarCellCount count = bar_cell_count(bar);
+      prm.require(count.along >= min_bar_cells_along, "Element size",
+                  "expected a size that gives at least " + number(min_bar_cells_along) +
+                    " cells along the bar's length " + number(bar.length) + " m; this one gives " +
+                    number(count.along));
+      if (count.total() <= max_bar_cells)
+        return;
+      const std::string size =
+        (bar.model == BarModel::fem1d ? "" : number(count.along) + " x " + number(count.across) + " = ") +
+        number(count.total()) + " cells";
+      const bool lateral_too_many = bar.lateral_cells > 0 && count.along <= max_bar_cells;
+      prm.fail(lateral_too_many ? "Lateral cells" : "Element size",
+               "expected a mesh of at most " + number(max_bar_cells) + " cells for the bar of length " +
+                 number(bar.length) + " m; this gives " + size);
+    }
   } // namespace
 
   void BarInput::declare(core::ParameterSet &prm, const std::string &subsection, const BarSettings &d,
@@ -79,8 +100,8 @@ namespace kolsky::fem
     bar.poisson_ratio = prm.get_double("Poisson ratio");
     bar.degree = unsigned(prm.get_integer("Element order"));
     bar.element_size = prm.get_positive("Element size");
-    prm.require(bar.element_size < bar.length, "Element size", "a size below the bar length");
     bar.lateral_cells = unsigned(prm.get_integer("Lateral cells"));
+    check_mesh_size(prm, bar);
     if (options.end_conditions)
       {
         bar.end_condition[0] = EndCondition::free;
@@ -133,7 +154,11 @@ namespace kolsky::fem
                                         delay);
       }
     else if (in.shape == "table")
-      in.pulse = read_pulse_table(prm.get_input_file("Table file"), prm.get_double("Table scale"), delay);
+      {
+        const std::string table = prm.get_input_file("Table file");
+        const double scale = prm.get_double("Table scale");
+        in.pulse = prm.read_referenced("Table file", [&] { return read_pulse_table(table, scale, delay); });
+      }
     else
       {
         in.striker_length = prm.get_positive("Striker length");

@@ -198,6 +198,7 @@ namespace kolsky::fem
   {
     core::CsvLayout layout;
     layout.minimum_columns   = 2;
+    layout.maximum_columns   = 2;
     layout.header_is_caption = true; // such as "time [s], stress [Pa]"
     layout.columns_meaning   = "a pulse table has two columns 'time [s], stress [Pa]'";
     const core::CsvFile table = core::CsvFile::read(path, layout);

@@ -1,13 +1,18 @@
 #include <kolsky/core/csv_table.h>
 #include <kolsky/core/input_error.h>
+#include <kolsky/core/stderr_capture.h>
 #include <kolsky/grains/image_grains.h>
 #include <kolsky/grains/random.h>
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -174,12 +179,86 @@ namespace kolsky::grains
     return std::uint8_t(std::find(minerals.begin(), minerals.end(), rows[row].mineral) - minerals.begin());
   }
 
+  namespace
+  {
+    std::string file_bytes(const std::string &path)
+    {
+      std::ifstream in(path, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+
+    /// What the file's own structure says is wrong with it, or "": a JPEG
+    /// must end with its end-of-image marker, a PNG with its IEND chunk.
+    /// libjpeg decodes a truncated JPEG to a partial image padded with grey
+    /// and says so only on stderr; libpng refuses a truncated PNG.
+    std::string truncation(const std::string &bytes)
+    {
+      const auto starts = [&](const std::string &magic) { return bytes.compare(0, magic.size(), magic) == 0; };
+      std::size_t end = bytes.size();
+      while (end > 0 && (bytes[end - 1] == '\0' || std::isspace(static_cast<unsigned char>(bytes[end - 1]))))
+        --end; // padding after the last marker
+      if (starts("\xFF\xD8\xFF") && !(end >= 2 && bytes.compare(end - 2, 2, "\xFF\xD9") == 0))
+        return "the JPEG file is cut short (it does not end with the end-of-image marker FF D9)";
+      if (starts("\x89PNG\r\n\x1A\n") && bytes.find("IEND") == std::string::npos)
+        return "the PNG file is cut short (it has no IEND chunk)";
+      return "";
+    }
+
+    /// The first line of what a decoder printed, for a message.
+    std::string first_line(const std::string &text)
+    {
+      const auto start = text.find_first_not_of(" \n\r");
+      if (start == std::string::npos)
+        return "";
+      return text.substr(start, text.find_first_of("\n\r", start) - start);
+    }
+
+    /// Decodes an image, or says why not. OpenCV's own log and the lines
+    /// libjpeg and libpng print are caught, so that the user sees Kolsky's
+    /// one line; a libjpeg warning of corrupt or missing data refuses the
+    /// image (its pixels would be partly made up).
+    cv::Mat decode(const std::string &path, int flags, std::string &problem)
+    {
+      static const bool silenced = [] {
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+        return true;
+      }();
+      (void)silenced;
+      cv::Mat image;
+      problem = truncation(file_bytes(path));
+      if (!problem.empty())
+        return image;
+      const std::string said = core::capture_stderr([&] { image = cv::imread(path, flags); });
+      const std::string line = first_line(said);
+      if (image.empty())
+        problem = "OpenCV cannot decode it" + (line.empty() ? std::string() : " (" + line + ")");
+      else if (said.find("Corrupt JPEG data") != std::string::npos || said.find("Premature end") != std::string::npos)
+        problem = "the JPEG data is corrupt (" + line + ")";
+      if (!problem.empty())
+        image = cv::Mat();
+      return image;
+    }
+
+    cv::Mat decode_or_throw(const std::string &path, int flags)
+    {
+      std::string problem;
+      cv::Mat image = decode(path, flags, problem);
+      if (!problem.empty())
+        throw InputError(path + ": cannot read the image: " + problem);
+      return image;
+    }
+  } // namespace
+
+  std::string image_problem(const std::string &path)
+  {
+    std::string problem;
+    decode(path, cv::IMREAD_UNCHANGED, problem);
+    return problem;
+  }
+
   cv::Mat read_image(const std::string &path)
   {
-    cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
-    if (img.empty())
-      throw InputError(path + ": cannot read the image (missing, or not an image OpenCV can decode)");
-    return img;
+    return decode_or_throw(path, cv::IMREAD_COLOR);
   }
 
   cv::Mat read_channels(const std::vector<std::string> &paths)
@@ -189,9 +268,7 @@ namespace kolsky::grains
     std::vector<cv::Mat> planes;
     for (const auto &p : paths)
       {
-        cv::Mat g = cv::imread(p, cv::IMREAD_GRAYSCALE);
-        if (g.empty())
-          throw InputError(p + ": cannot read the image (missing, or not an image OpenCV can decode)");
+        cv::Mat g = decode_or_throw(p, cv::IMREAD_GRAYSCALE);
         if (!planes.empty() && g.size() != planes.front().size())
           throw InputError(p + ": size " + std::to_string(g.cols) + "x" + std::to_string(g.rows) + " differs from " +
                            paths.front() + " (" + std::to_string(planes.front().cols) + "x" +

@@ -1,4 +1,5 @@
 #include <kolsky/core/cell_grid.h>
+#include <kolsky/core/interrupt.h>
 #include <kolsky/dem/contact_law.h>
 #include <kolsky/grains/packing.h>
 #include <kolsky/grains/random.h>
@@ -11,6 +12,12 @@
 
 namespace kolsky::grains
 {
+  namespace
+  {
+    /// What a stop during the packing says it interrupted.
+    constexpr const char *packing_activity = "packing the specimen";
+  }
+
   SpecimenShape SpecimenShape::flattened(double radius, double loading_angle_deg)
   {
     SpecimenShape s;
@@ -273,6 +280,7 @@ namespace kolsky::grains
         };
         while (true)
           {
+            core::throw_if_stop_requested(packing_activity);
             double rn         = sample_radius();
             double next_theta = theta + step(prev_r, rn);
             if (next_theta + step(rn, first_r) > 2 * M_PI)
@@ -313,6 +321,7 @@ namespace kolsky::grains
         double rn          = sample_radius();
         while (true)
           {
+            core::throw_if_stop_requested(packing_activity);
             bool placed = false;
             for (const double rho : {rn, D_.r_min})
               {
@@ -365,6 +374,7 @@ namespace kolsky::grains
       {
         while (!queue_.empty())
           {
+            core::throw_if_stop_requested(packing_activity);
             const auto [priority, a0] = queue_.top();
             queue_.pop();
             if (!in_front_[a0])
@@ -589,6 +599,7 @@ namespace kolsky::grains
         for (int pass = 0; pass < 2; ++pass)
           for (std::size_t k = 0; k < alive.size(); ++k)
             {
+              core::throw_if_stop_requested(packing_activity);
               const std::uint32_t i = alive[k];
               near.clear();
               fill_grid.for_each_near(c_[i].x(), c_[i].y(), [&](std::uint32_t j) {
@@ -647,6 +658,7 @@ namespace kolsky::grains
           // Pairs a little apart too: a push in this sweep may close them.
           const auto contacts = find_contacts(packing, 0.1 * D.r_min);
           double worst        = 0;
+          core::throw_if_stop_requested(packing_activity);
           for (const auto &[i, j] : contacts)
             {
               Eigen::Vector2d &pi = packing.centres[i], &pj = packing.centres[j];
@@ -699,13 +711,16 @@ namespace kolsky::grains
     });
     std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
     for (std::uint32_t i = 0; i < packing.size(); ++i)
-      grid.for_each_near(packing.centres[i].x(), packing.centres[i].y(), [&](std::uint32_t j) {
-        if (j <= i)
-          return;
-        const double reach = packing.radii[i] + packing.radii[j] + gap;
-        if ((packing.centres[j] - packing.centres[i]).squaredNorm() <= reach * reach)
-          out.emplace_back(i, j);
-      });
+      {
+        core::throw_if_stop_requested(packing_activity);
+        grid.for_each_near(packing.centres[i].x(), packing.centres[i].y(), [&](std::uint32_t j) {
+          if (j <= i)
+            return;
+          const double reach = packing.radii[i] + packing.radii[j] + gap;
+          if ((packing.centres[j] - packing.centres[i]).squaredNorm() <= reach * reach)
+            out.emplace_back(i, j);
+        });
+      }
     return out;
   }
 

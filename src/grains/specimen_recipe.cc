@@ -184,6 +184,8 @@ namespace kolsky::grains
       parse_minerals(prm);
       parse_intergranular(prm);
       parse_grains(prm);
+      if (synthetic_)
+        check_grain_count(prm);
     }
 
     void parse_specimen(core::ParameterSet &prm)
@@ -218,6 +220,7 @@ namespace kolsky::grains
                   "a Gaussian with at least 0.1 % of its mass inside [R_min, R_max]");
       prm.require(S.holds(pack_.front_origin, 4 * D.r_max), "Front origin", front_origin_expectation());
       const double n = S.area() * 0.85 / (M_PI * D.truncated_mean_square());
+      expected_particles_ = n;
       prm.require(n < 2e7, "Minimum radius", "at most 20 million particles in the specimen (about " +
                                                std::to_string(std::llround(n)) + " now)");
     }
@@ -281,6 +284,29 @@ namespace kolsky::grains
         parse_image_grains(prm);
     }
 
+    /// The tessellation draws grains until they cover the specimen: grains
+    /// smaller than the particles would hold none, and sizes far too small
+    /// would draw grains without end. Counted here from the mean grain area
+    /// of each mineral's uniform law of diameters in [d_min, d_max].
+    void check_grain_count(core::ParameterSet &prm) const
+    {
+      double fraction_sum = 0, grains = 0;
+      for (const auto &t : targets_)
+        fraction_sum += t.fraction;
+      for (const auto &t : targets_)
+        {
+          const double d_min = 2 * t.mean_size / (1 + t.spread), d_max = t.spread * d_min;
+          const double mean_area = M_PI / 4 * (d_min * d_min + d_min * d_max + d_max * d_max) / 3;
+          grains += t.fraction / fraction_sum * pack_.shape.area() / mean_area;
+        }
+      if (grains <= expected_particles_)
+        return;
+      auto minerals = prm.subsection("Minerals");
+      prm.fail("Mean grain sizes", "expected grains larger than the particles: these sizes make about " +
+                                     core::message_number(grains) + " grains for about " +
+                                     core::message_number(expected_particles_) + " particles");
+    }
+
     /// Grains from an image: its files, the classifier and what its classes
     /// map to (inside subsection Grains).
     void parse_image_grains(core::ParameterSet &prm)
@@ -302,10 +328,13 @@ namespace kolsky::grains
             }
         }
       prm.require(!image_.empty() || !maps_.empty(), "Image", "an image file (or Element maps) for Source = image");
+      // Decoded whole here, so that a file a run cannot use fails --validate too.
       if (!image_.empty())
-        prm.require(cv::haveImageReader(image_), "Image", "an image file OpenCV can decode");
+        if (const std::string problem = image_problem(image_); !problem.empty())
+          prm.fail("Image", "expected an image file OpenCV can decode: " + problem);
       for (const auto &f : maps_)
-        prm.require(cv::haveImageReader(f), "Element maps", "image files OpenCV can decode ('" + f + "' is not)");
+        if (const std::string problem = image_problem(f); !problem.empty())
+          prm.fail("Element maps", "expected image files OpenCV can decode ('" + f + "': " + problem + ")");
       std::vector<std::string> classes;
       if (kmeans_)
         {
@@ -317,12 +346,12 @@ namespace kolsky::grains
       else
         {
           const std::string table = prm.get_input_file("Mineral table");
-          table_      = MineralTable::read(table);
+          table_      = prm.read_referenced("Mineral table", [&] { return MineralTable::read(table); });
           classes     = table_.minerals;
           const int channels = maps_.empty() ? 3 : int(maps_.size());
-          if (int(table_.channels.size()) != channels)
-            throw InputError(table + ": the table has " + std::to_string(table_.channels.size()) +
-                             " channels, the image " + std::to_string(channels));
+          prm.require(int(table_.channels.size()) == channels, "Mineral table",
+                      "expected a table of " + std::to_string(channels) + " channels, one for each of the image's; it has " +
+                        std::to_string(table_.channels.size()));
         }
       std::vector<std::string> used;
       for (const auto &c : classes)
@@ -394,6 +423,10 @@ namespace kolsky::grains
           try
             {
               map = synthetic_grains(packing, T, &rep);
+            }
+          catch (const core::RunAborted &)
+            {
+              throw; // a stop asked for, not a tessellation that failed
             }
           catch (const std::runtime_error &e)
             {
@@ -487,6 +520,7 @@ namespace kolsky::grains
   public: // read by SpecimenRecipe
     PackingParameters pack_;
     double thickness_ = 0, gap_ = 0, ref_modulus_ = 0, tolerance_ = 0.01, image_width_ = 0;
+    double expected_particles_ = 0; ///< of the packing, from the area and the radius law
     std::uint64_t seed_ = 1;
     std::vector<std::string> names_, voids_, cluster_names_, maps_;
     std::vector<MineralTarget> targets_;

@@ -1,4 +1,5 @@
 #include <kolsky/core/cell_grid.h>
+#include <kolsky/core/interrupt.h>
 #include <kolsky/grains/grains.h>
 #include <kolsky/grains/random.h>
 
@@ -185,6 +186,7 @@ namespace kolsky::grains
       unsigned it = 0;
       for (; it < P.max_iterations; ++it)
         {
+          core::throw_if_stop_requested("building the grains");
           const double wmin = *std::min_element(w.begin(), w.end());
           for (double &v : w)
             v -= wmin;

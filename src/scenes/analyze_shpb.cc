@@ -72,7 +72,7 @@ namespace kolsky::scenes
         {
           auto record = prm.subsection("Record");
           file_ = prm.get_input_file("File");
-          table_ = core::read_csv_table(file_, 3);
+          table_ = prm.read_referenced("File", [&] { return core::read_csv_table(file_, 3); });
           time_ = table_.column_index(prm.get("Time column"), file_);
           incident_ = table_.column_index(prm.get("Incident column"), file_);
           transmitted_ = table_.column_index(prm.get("Transmitted column"), file_);

@@ -304,9 +304,10 @@ namespace kolsky::scenes
       dt_ = stable;
       if (s_.integration.time_step > 0)
         {
-          model.check_time_step(s_.integration.time_step, "time step (Integration/Time step)");
+          check_dem_time_step(model, s_.integration.time_step, s_.integration.time_step_setting);
           dt_ = s_.integration.time_step;
         }
+      check_wall_travel(s_.platens.velocity_setting, "each platen", s_.platens.velocity, dt_, smallest_radius(model));
       model.compute_forces();
       model.reset_energy_account();
       build_seconds_ = std::chrono::duration<double>(clock_type::now() - build_start_).count();

@@ -5,6 +5,7 @@
 #include <kolsky/dem/contact_class_input.h>
 #include <kolsky/dem/lattice.h>
 #include <kolsky/dem/model.h>
+#include <kolsky/scenes/dem_guards.h>
 #include <kolsky/scenes/dem_lattice.h>
 #include <kolsky/scenes/parameter_blocks.h>
 #include <kolsky/scenes/time_loop.h>
@@ -75,7 +76,7 @@ namespace kolsky::scenes
         }
         {
           auto s = prm.subsection("Integration");
-          Integration::declare(prm, {"", "0.0", "PFC local damping alpha (0.7 for quasi-static runs).", false});
+          Integration::declare(prm, {"", "0.0", "PFC local damping alpha (0.7 for quasi-static runs).", true});
           prm.declare("End time", "5e-5", Double(0), "Simulated time, s.");
           prm.declare("Safety factor", "0.8", Double(0, 1), "dt_stable = safety x min(sqrt(m/sum k), sqrt(I/sum k_rot)).");
           prm.declare("Viscous damping", "0.0", Double(0, 1), "Critical damping ratio of every contact.");
@@ -131,6 +132,7 @@ namespace kolsky::scenes
           pulse_t_        = prm.get_double("Pulse duration");
           platen_modulus_ = prm.get_double("Platen modulus");
           platen_mu_      = prm.get_double("Platen friction");
+          drive_setting_  = prm.setting(loading_ == Loading::velocity_pulse ? "Pulse velocity" : "Velocity");
           prm.require(platen_modulus_ > 0, "Platen modulus", "a positive modulus in Pa");
           if (loading_ == Loading::velocity_pulse)
             prm.require(pulse_t_ > 0, "Pulse duration", "a positive duration in s");
@@ -138,8 +140,10 @@ namespace kolsky::scenes
         {
           auto s = prm.subsection("Integration");
           Integration integration;
-          integration.parse(prm, false);
+          integration.parse(prm);
           dt_      = integration.time_step;
+          energy_limit_ = integration.energy_growth_limit;
+          time_step_setting_ = integration.time_step_setting;
           damping_ = integration.local_damping;
           end_     = prm.get_double("End time");
           safety_  = prm.get_double("Safety factor");
@@ -171,6 +175,8 @@ namespace kolsky::scenes
       bool stop_after_failure_ = true, hold_lateral_ = true;
       double sample_ = 0, checkpoint_ = 0;
       std::string restart_;
+      double energy_limit_ = 0.05;
+      std::string drive_setting_, time_step_setting_; // to lead messages about the speed and the step
 
       friend class LatticeRun;
     };
@@ -286,7 +292,13 @@ namespace kolsky::scenes
     {
       stable_ = model_->stable_time_step();
       dt_ = s_.dt_ > 0 ? s_.dt_ : stable_;
-      model_->check_time_step(dt_, "time step (Integration/Time step)");
+      check_dem_time_step(*model_, dt_, s_.time_step_setting_);
+      const bool pulse = s_.loading_ == Loading::velocity_pulse;
+      check_wall_travel(s_.drive_setting_,
+                        pulse                                          ? "the driven column"
+                        : s_.loading_ == Loading::platen_compression ? "each platen"
+                                                                     : "each held row",
+                        pulse ? s_.pulse_v_ : s_.velocity_, dt_, smallest_radius(*model_));
       model_->compute_forces();
     }
 
@@ -350,6 +362,7 @@ namespace kolsky::scenes
             stopped_ = true;
           }
       });
+      phase.on_abort = [this] { model_->write_cracks(ctx_.results, "/dem/cracks"); }; // beside the flushed series
       loop.run(phase);
       model.write_cracks(ctx_.results, "/dem/cracks");
       ctx_.results.flush();
@@ -398,8 +411,7 @@ namespace kolsky::scenes
     void LatticeRun::record(double t)
     {
       const dem::Energies e = model_->energies();
-      if (!std::isfinite(e.kinetic_translational))
-        throw core::RunAborted("dem_lattice: the kinetic energy became NaN at t = " + std::to_string(t) + " s");
+      check_dem_state(e, std::isfinite(e.kinetic_translational) && std::isfinite(stress_), s_.energy_limit_, t);
       energy_series_->append({t, e.kinetic_translational + e.kinetic_rotational, e.strain_linear, e.strain_bond,
                               e.slip_work, e.local_damping_work + e.viscous_damping_work, e.broken_bond_energy,
                               e.input_work(), e.residual()});

@@ -213,18 +213,6 @@ namespace kolsky::scenes
     return report;
   }
 
-  void check_dem_state(const dem::Energies &e, bool finite, double energy_limit, double t)
-  {
-    const double residual = e.residual();
-    if (!finite || !std::isfinite(residual))
-      throw core::RunAborted("the DEM state is not finite (NaN or infinity) at t = " + std::to_string(t) +
-                             " s: the time step is too large for the contact stiffness; lower Integration/Time step");
-    if (e.input_work() > 1e-9 && std::abs(residual) > energy_limit * std::abs(e.input_work()))
-      throw core::RunAborted("the DEM energy balance residual " + std::to_string(residual) + " J exceeds " +
-                             std::to_string(energy_limit) + " of the input work " + std::to_string(e.input_work()) +
-                             " J at t = " + std::to_string(t) + " s (energy growth: a numerical instability)");
-  }
-
   void report_energies(io::Summary &S, const dem::Energies &e)
   {
     S.set("energy.kinetic_J", e.kinetic_translational + e.kinetic_rotational);

@@ -38,6 +38,7 @@ namespace kolsky::scenes
       std::string scene;
       unsigned threads = 1;
       std::filesystem::path output_folder;
+      std::string folder_setting; // core::ParameterSet::setting of Output/Folder, for messages
       double flush_interval = 5.0;
       std::vector<std::string> csv_series;
 
@@ -70,6 +71,7 @@ namespace kolsky::scenes
         const std::string folder = prm.get("Folder");
         prm.require(!folder.empty(), "Folder", "expected the path of a results folder");
         output_folder = folder;
+        folder_setting = prm.setting("Folder");
         check_writable(prm);
         flush_interval = prm.get_double("Flush interval");
         csv_series = prm.get_list("CSV series");
@@ -244,8 +246,8 @@ namespace kolsky::scenes
     std::filesystem::create_directories(settings.output_folder, ec);
     if (ec)
       {
-        std::cerr << "kolsky: error: cannot create the results folder '" << settings.output_folder.string()
-                  << "': " << ec.message() << std::endl;
+        std::cerr << "kolsky: error: " << settings.folder_setting << ": cannot create the results folder: "
+                  << ec.message() << "; choose a folder you can write to" << std::endl;
         return core::exit_input_error;
       }
     std::filesystem::remove(settings.output_folder / "summary.json", ec);

@@ -26,6 +26,7 @@ namespace kolsky::scenes
   void Integration::parse(const core::ParameterSet &prm, bool energy_guard)
   {
     time_step = prm.get_double("Time step");
+    time_step_setting = prm.setting("Time step");
     local_damping = prm.get_double("Local damping");
     if (energy_guard)
       energy_growth_limit = prm.get_positive("Energy growth limit");
@@ -67,6 +68,7 @@ namespace kolsky::scenes
   {
     auto s = prm.subsection("Platens");
     velocity = prm.get_positive("Velocity");
+    velocity_setting = prm.setting("Velocity");
     modulus = prm.get_positive("Modulus");
     stiffness_ratio = prm.get_positive("Stiffness ratio");
     friction = prm.get_double("Friction");

@@ -1,19 +1,15 @@
 #include <kolsky/core/input_error.h>
+#include <kolsky/core/interrupt.h>
 #include <kolsky/scenes/scene.h>
 
 #include <csignal>
 
 namespace kolsky::scenes
 {
-  namespace
-  {
-    volatile std::sig_atomic_t received_signal = 0;
-  }
-
   void install_stop_handlers()
   {
     struct sigaction action = {};
-    action.sa_handler = [](int signal) { received_signal = signal; };
+    action.sa_handler = [](int signal) { core::stop_signal = signal; };
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
@@ -23,13 +19,12 @@ namespace kolsky::scenes
 
   bool RunContext::stop_requested()
   {
-    return received_signal != 0;
+    return core::stop_requested();
   }
 
   void RunContext::throw_if_stop_requested()
   {
-    if (received_signal != 0)
-      throw core::RunAborted(std::string("stopped by signal ") +
-                             (received_signal == SIGINT ? "SIGINT" : received_signal == SIGHUP ? "SIGHUP" : "SIGTERM"));
+    if (core::stop_requested())
+      throw core::RunAborted("stopped by signal " + core::stop_signal_name());
   }
 } // namespace kolsky::scenes

@@ -440,7 +440,7 @@ namespace kolsky::scenes
                 }
               catch (const core::InputError &e)
                 {
-                  throw core::InputError(std::string("Integration/Time step: ") + e.what());
+                  throw core::InputError(s_.integration.time_step_setting + ": " + e.what());
                 }
               dt_coupled_ = requested;
             }

@@ -38,3 +38,11 @@ endif()
 #    with exit 2 and one line, and runs a count in range as asked.
 add_test(NAME params.bench_counts_out_of_range
          COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench_arguments_test.py $<TARGET_FILE:kolsky>)
+
+# 6. Element maps that are not whole images (a truncated JPEG, bytes no
+#    decoder reads) are refused with Kolsky's one line and nothing else.
+if(specimen IN_LIST KOLSKY_SCENES)
+  add_test(NAME params.truncated_element_map
+           COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/truncated_image_test.py $<TARGET_FILE:kolsky>
+                   ${CMAKE_SOURCE_DIR}/params/specimen-geomac-maps.prm ${CMAKE_CURRENT_BINARY_DIR}/truncated_image)
+endif()

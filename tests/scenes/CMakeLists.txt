@@ -59,6 +59,14 @@ if(brazilian IN_LIST KOLSKY_SCENES)
   set_tests_properties(scene.sighup_ends_a_run_with_its_summary PROPERTIES TIMEOUT 400)
 endif()
 
+# A stop asked for while the specimen is packed is heeded within a second.
+if(specimen IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.packing_heeds_sigint
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/packing_interrupt_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/specimen_synthetic.prm ${CMAKE_CURRENT_BINARY_DIR}/packing_interrupted)
+  set_tests_properties(scene.packing_heeds_sigint PROPERTIES TIMEOUT 120)
+endif()
+
 # A run shows its progress on stderr, a line at a time when stderr is not a
 # terminal, and nothing with --quiet.
 if(bar_wave IN_LIST KOLSKY_SCENES)

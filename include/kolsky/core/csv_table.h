@@ -22,6 +22,9 @@ namespace kolsky::core
   {
     /// Fewest columns the caller needs.
     std::size_t minimum_columns = 1;
+    /// Most columns the caller reads (0: any number): a table with more is
+    /// refused, not read with the rest ignored.
+    std::size_t maximum_columns = 0;
     /// The header is a caption for the reader (such as "time [s], stress
     /// [Pa]"), not names to find columns by: its text is not checked.
     bool header_is_caption = false;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <kolsky/core/input_error.h>
+
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/patterns.h>
 
@@ -126,6 +128,25 @@ namespace kolsky::core
     /// read. Returns "" when the entry is empty and `optional`.
     std::string get_input_file(const std::string &entry, bool optional = false) const;
 
+    /// "FILE:LINE: Sub/Entry = 'value'" (or "command line (--set Sub/Entry):
+    /// ..."), to start a message about the entry raised after parsing, when
+    /// the scene has the consequences of its value (a step, a count).
+    std::string setting(const std::string &entry) const;
+    /// Returns read(), which reads the file the entry names; an InputError
+    /// it throws about that file ("table.csv:4: ...") gets "(the file of
+    /// Sub/Entry, FILE:LINE)" added, so that it names the entry too.
+    template <typename Read>
+    auto read_referenced(const std::string &entry, Read &&read) const -> decltype(read())
+    {
+      try
+        {
+          return read();
+        }
+      catch (const InputError &e)
+        {
+          throw InputError(std::string(e.what()) + " (the file of " + qualified(entry) + ", " + location(entry) + ")");
+        }
+    }
     /// Throws InputError: "FILE:LINE: Sub/Entry = 'value': EXPECTED".
     [[noreturn]] void fail(const std::string &entry, const std::string &expected) const;
     void require(bool condition, const std::string &entry, const std::string &expected) const

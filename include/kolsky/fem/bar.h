@@ -83,6 +83,24 @@ namespace kolsky::fem
     StiffnessOperator stiffness_operator = StiffnessOperator::automatic;
   };
 
+  /// The cells of the mesh a bar's settings give, counted in double: a size
+  /// far too small for the bar shows as the count it asks for instead of
+  /// wrapping the mesh's unsigned count. `across` is the cells across the
+  /// width (fem2d) or the radius (axisymmetric), 1 for fem1d.
+  struct BarCellCount
+  {
+    double along = 1, across = 1;
+    double total() const { return along * across; }
+  };
+  BarCellCount bar_cell_count(const BarSettings &settings);
+
+  /// The largest mesh a parameter file may ask of a bar (about 1 kB of
+  /// memory a cell with its dofs at order 1, more at higher orders).
+  inline constexpr double max_bar_cells = 1e7;
+  /// The fewest cells along a bar a parameter file may ask for: a coarser
+  /// mesh runs, but its waves and gauge readings mean nothing.
+  inline constexpr double min_bar_cells_along = 4;
+
   /// Energies of a bar, J. The balance strain + kinetic + dashpot_absorbed =
   /// external_work holds to O(dt²) (velocity Verlet).
   struct BarEnergy

@@ -46,9 +46,14 @@ namespace kolsky::grains
     std::uint8_t mineral_of_row(std::size_t row) const;
   };
 
+  /// Why the image file cannot be used, or "" when it decodes whole: not
+  /// an image OpenCV decodes, a JPEG or PNG cut short, corrupt JPEG data.
+  /// The decoders' own messages are caught (not printed) and quoted.
+  std::string image_problem(const std::string &path);
+
   /// Reads a colour image (CV_8UC3, BGR), or several grey images of one size
   /// as the channels of one image (element maps). InputError naming the file
-  /// when it cannot be read or the sizes differ.
+  /// when it cannot be read (as image_problem) or the sizes differ.
   cv::Mat read_image(const std::string &path);
   cv::Mat read_channels(const std::vector<std::string> &paths);
 

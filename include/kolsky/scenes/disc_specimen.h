@@ -9,6 +9,7 @@
 #include <kolsky/analysis/disc_elasticity.h>
 #include <kolsky/dem/model.h>
 #include <kolsky/grains/disc_specimen.h>
+#include <kolsky/scenes/dem_guards.h>
 #include <kolsky/scenes/scene.h>
 #include <kolsky/scenes/specimen.h>
 
@@ -47,11 +48,6 @@ namespace kolsky::scenes
   CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const grains::DiscSpecimen &disc,
                                           const CrackPatternSettings &settings, double time_offset,
                                           double damage_span, double damage_interval);
-
-  /// Throws core::RunAborted when the DEM state at time t is not finite
-  /// (`finite` false, or a NaN energy) or the energy balance residual
-  /// exceeds `energy_limit` of the input work (a numerical blow-up).
-  void check_dem_state(const dem::Energies &energies, bool finite, double energy_limit, double t);
 
   /// The energy account at the end of a run into the summary ("energy.").
   void report_energies(io::Summary &summary, const dem::Energies &energies);

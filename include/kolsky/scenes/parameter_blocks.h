@@ -21,6 +21,9 @@ namespace kolsky::scenes
     double time_step = 0;              ///< [s]; 0 = the stable step
     double local_damping = 0;          ///< PFC alpha
     double energy_growth_limit = 0.05; ///< share of the input work
+    /// core::ParameterSet::setting of "Time step", to lead a message about
+    /// the step the run then finds unstable.
+    std::string time_step_setting;
 
     /// What differs between the scenes: the damping a scene's loading wants,
     /// with the reason, and whether the run guards its energy balance.
@@ -55,6 +58,7 @@ namespace kolsky::scenes
     double modulus = 210e9; ///< E of the particle-platen contacts [Pa]
     double stiffness_ratio = 2.5;
     double friction = 0.3;
+    std::string velocity_setting; ///< core::ParameterSet::setting of "Velocity", for messages
 
     static void declare(core::ParameterSet &prm);
     void parse(const core::ParameterSet &prm);
