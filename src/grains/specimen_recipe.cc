@@ -1,6 +1,7 @@
 // The specimen recipe: parameters, then packing, grains (tessellation or
 // image) and bonds. doc/model.md 2.1-2.3.
 #include <kolsky/core/input_error.h>
+#include <kolsky/core/interrupt.h>
 #include <kolsky/dem/contact_class_input.h>
 #include <kolsky/grains/image_grains.h>
 #include <kolsky/grains/specimen_recipe.h>
@@ -470,6 +471,7 @@ namespace kolsky::grains
       o.thickness = thickness_;
       o.threads   = ctx.threads;
       dem::Model model(o, params_);
+      core::throw_if_stop_requested("bonding the specimen");
       build_specimen_model(d, params_, model);
       d.bonds        = bonds_of(model);
       std::size_t ig = 0;

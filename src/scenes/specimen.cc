@@ -1,5 +1,6 @@
 // The specimen scene: builds a grain-based specimen from a parameter file
 // (grains::SpecimenRecipe) and saves it.
+#include <kolsky/core/interrupt.h>
 #include <kolsky/grains/image_grains.h>
 #include <kolsky/scenes/specimen.h>
 
@@ -46,18 +47,21 @@ namespace kolsky::scenes
         o.thickness = d.thickness;
         o.threads = ctx.threads;
         const auto path = ctx.output_folder / file_name_;
+        core::throw_if_stop_requested("saving the specimen");
         grains::save_specimen(path.string(), d);
         S.set("specimen.file", path.filename().string());
         if (verify_reload_)
           {
             // What a scene that loads the file gets: the same particles and,
             // made again from the stored gap and seed, the same bonds.
+            core::throw_if_stop_requested("checking the saved specimen");
             const grains::SpecimenData e = grains::load_specimen(path.string());
             dem::Model again(o, parameters);
             grains::build_specimen_model(e, parameters, again);
             S.set("specimen.reload_bonds", again.bond_count());
             S.set("specimen.reload_verified", true);
           }
+        core::throw_if_stop_requested("drawing the specimen's maps");
         std::vector<std::uint32_t> mineral_of(d.packing.size());
         for (std::size_t p = 0; p < d.packing.size(); ++p)
           mineral_of[p] = d.grains.grain_mineral[d.grains.particle_grain[p]];

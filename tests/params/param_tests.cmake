@@ -51,3 +51,5 @@ kolsky_scene_test(PREFIX params NAME directory_as_parameter_file SCENE analyze_s
 kolsky_scene_test(PREFIX params NAME nul_byte SCENE dem_lattice)
 kolsky_scene_test(PREFIX params NAME byte_order_mark SCENE dem_lattice)
 kolsky_scene_test(PREFIX params NAME pulse_table_extra_field SCENE bar_wave PRM ${good_bar_wave})
+kolsky_scene_test(PREFIX params NAME shpb_time_step_names_its_entry SCENE shpb
+                  PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_elastic_disc.prm)

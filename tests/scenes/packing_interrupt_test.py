@@ -6,7 +6,7 @@ usage: packing_interrupt_test.py KOLSKY PRM WORKDIR [SIGNAL]
 
 PRM builds a specimen (the specimen scene); the test packs a 300 mm disc of
 it (about 1.7 million particles, half a minute of packing), sends the signal
-(SIGINT unless named) two seconds in, and expects: exit code 3 (stopped
+(SIGINT unless named) two seconds after the run's start line, and expects: exit code 3 (stopped
 early) within a second of the signal, a message that the run stopped while
 packing the specimen, and a summary that says it was aborted by that signal.
 """
@@ -27,10 +27,13 @@ def main():
     folder = os.path.join(workdir, 'results')
     run = subprocess.Popen([kolsky, prm, '--set', 'Output/Folder=' + folder, '--set', 'Specimen/Diameter=0.3'],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    # The start line comes once the stop handlers are in place (a slow
+    # start-up must not take the signal's default action for Kolsky's).
+    first = run.stdout.readline().decode()
     time.sleep(2)
-    if run.poll() is not None:
-        print(run.stdout.read().decode())
-        print('FAILED: the run ended before the signal (exit code %d)' % run.returncode)
+    if run.poll() is not None or 'results in' not in first:
+        print(first + run.stdout.read().decode())
+        print('FAILED: the run ended before the signal (exit code %s)' % run.poll())
         return 1
     sent = time.monotonic()
     run.send_signal(getattr(signal, signal_name))
@@ -41,7 +44,7 @@ def main():
         print('FAILED: the run went on for a minute after %s' % signal_name)
         return 1
     late = time.monotonic() - sent
-    print(output)
+    print(first + output)
     print('the run ended %.2f s after %s' % (late, signal_name))
     failures = []
     if run.returncode != 3:

@@ -260,3 +260,20 @@ TEST(Bar, StrikerGivesTheRectangularPulseOfRodTheory)
     momentum += striker.lumped_mass()[i] * striker.velocity()[i];
   EXPECT_LT(std::abs(momentum), 0.05 * striker.total_mass() * v0);
 }
+
+// Issue 19, finding 7: an element size far too small for the bar is counted
+// in double, so it neither wraps the unsigned cell count (1e-10 m on 1.5 m:
+// 1.5e10 cells, 2.1e9 after wrapping) nor turns into a one-cell bar (1e-300 m).
+TEST(Bar, ElementSizeWhoseCellCountOverflowsIsRefused)
+{
+  EXPECT_DOUBLE_EQ(bar_cell_count(rod(1.5, 1e-10)).total(), 1.5e10);
+  EXPECT_DOUBLE_EQ(bar_cell_count(rod(1.5, 1e-300)).total(), 1.5e300);
+  EXPECT_THROW(Bar(rod(1.5, 1e-10)), std::invalid_argument);
+  EXPECT_THROW(Bar(rod(1.5, 1e-300)), std::invalid_argument);
+  BarSettings strip = rod(0.5, 1e-3);
+  strip.model = BarModel::fem2d;
+  strip.cross_section = CrossSection::strip;
+  strip.lateral_cells = 10;
+  EXPECT_DOUBLE_EQ(bar_cell_count(strip).along, 500);
+  EXPECT_DOUBLE_EQ(bar_cell_count(strip).across, 10);
+}
