@@ -40,6 +40,7 @@ namespace kolsky::scenes
       std::string scene;
       unsigned threads = 1;
       std::filesystem::path output_folder;
+      std::string folder_setting; // core::ParameterSet::setting of Output/Folder, for messages
       double flush_interval = 5.0;
       std::vector<std::string> csv_series;
       /// Output/If folder holds a run: replace, refuse or new.
@@ -83,6 +84,7 @@ namespace kolsky::scenes
         const std::string folder = prm.get("Folder");
         prm.require(!folder.empty(), "Folder", "expected the path of a results folder");
         output_folder = folder;
+        folder_setting = prm.setting("Folder");
         check_writable(prm);
         flush_interval = prm.get_double("Flush interval");
         if_folder_holds_a_run = prm.get("If folder holds a run");
