@@ -66,10 +66,18 @@ namespace kolsky::fem
       void make_mesh();
       void allocate();
       void assemble();
+      /// The element matrix and the nodal masses shared by the cells of one row.
+      struct RowElement
+      {
+        FullMatrix<double> ke;
+        std::vector<double> mass; // per local dof, kg
+        double cell_mass = 0.0;
+        unsigned cell_matrix = 0; // matrix-free: its index in cell_K
+      };
+      long row_of(const typename DoFHandler<dim>::active_cell_iterator &cell) const;
+      RowElement row_element(const typename DoFHandler<dim>::active_cell_iterator &cell) const;
       void element_stiffness(const FEValues<dim> &fv, const ElasticMatrix &D, FullMatrix<double> &ke) const;
-      void add_element_mass(const typename DoFHandler<dim>::active_cell_iterator &cell,
-                            const std::vector<types::global_dof_index> &dofs, FEValues<dim> &fm,
-                            FEValues<dim> &fm_axis);
+      void element_masses(const typename DoFHandler<dim>::active_cell_iterator &cell, RowElement &row) const;
       void constrain();
       void build_face(unsigned e);
       void integrate_face(FaceTrace::Node *nodes, const std::map<unsigned, unsigned> &node_of_dof, double x,
@@ -187,27 +195,22 @@ namespace kolsky::fem
         points[i] = {{support[i][0], dim > 1 ? support[i][dim - 1] : 0.0}};
     }
 
+    // The mesh is uniform along x, so that all cells of a row (for fem1d and
+    // fem2d, all cells) share one element matrix and one set of nodal
+    // masses, computed on the row's first cell. Each row takes a fresh
+    // FEValues: a reused one copies the previous cell's Jacobian when the
+    // cell is a translation of it (deal.II's CellSimilarity), but only when
+    // deal.II runs on one thread, so that the rounding of the masses and the
+    // stiffness, and every result, would change with the thread count.
     template <int dim>
     void MeshedBar<dim>::assemble()
     {
       allocate();
-      const bool axi = settings_.model == BarModel::axisymmetric;
       const bool matrix_free = stiffness_operator == StiffnessOperator::matrix_free;
-      const ElasticMatrix D = elastic_matrix(settings_);
-      const unsigned p = settings_.degree;
-      const QGauss<dim> q_stiff(p + 1);
-      const QGaussLobatto<dim> q_mass_gl(p + 1);
-      const QGauss<dim> q_mass_axis(p + 2);
-      const UpdateFlags mass_flags = update_values | update_quadrature_points | update_JxW_values;
-      FEValues<dim> fv(mapping_, *fe_, q_stiff, mass_flags | update_gradients);
-      FEValues<dim> fm(mapping_, *fe_, q_mass_gl, mass_flags);
-      FEValues<dim> fm_axis(mapping_, *fe_, q_mass_axis, mass_flags);
       const unsigned nd = fe_->n_dofs_per_cell();
-      FullMatrix<double> ke(nd, nd);
       std::vector<types::global_dof_index> dofs(nd);
-      // matrix-free: the element matrix of each row of cells (see CellStiffness)
-      std::map<long, unsigned> row_matrix;
       std::vector<unsigned> cell_dofs(nd);
+      std::map<long, RowElement> rows;
 
       total_mass = 0.0;
       for (const auto &cell : dof_handler_.active_cell_iterators())
@@ -215,24 +218,50 @@ namespace kolsky::fem
           cell->get_dof_indices(dofs);
           for (unsigned i = 0; i < nd; ++i)
             component[dofs[i]] = local_component_[i];
-          fv.reinit(cell);
-          element_stiffness(fv, D, ke);
+          auto row = rows.find(row_of(cell));
+          if (row == rows.end())
+            {
+              row = rows.emplace(row_of(cell), row_element(cell)).first;
+              if (matrix_free)
+                row->second.cell_matrix = cell_K.add_element_matrix(row->second.ke);
+            }
+          const RowElement &element = row->second;
           if (matrix_free)
             {
-              const long row = axi ? std::lround(cell->center()[dim - 1] / h[1] - 0.5) : 0;
-              auto it = row_matrix.find(row);
-              if (it == row_matrix.end())
-                it = row_matrix.emplace(row, cell_K.add_element_matrix(ke)).first;
               std::copy(dofs.begin(), dofs.end(), cell_dofs.begin());
-              cell_K.add_cell(cell_dofs, it->second);
+              cell_K.add_cell(cell_dofs, element.cell_matrix);
             }
           else
             for (unsigned i = 0; i < nd; ++i)
               for (unsigned j = 0; j < nd; ++j)
-                K.add(dofs[i], dofs[j], ke(i, j));
-          add_element_mass(cell, dofs, fm, fm_axis);
+                K.add(dofs[i], dofs[j], element.ke(i, j));
+          total_mass += element.cell_mass;
+          for (unsigned i = 0; i < nd; ++i)
+            mass[dofs[i]] += element.mass[i];
         }
       constrain();
+    }
+
+    // Rows differ only in the axisymmetric bar, whose weight 2πr changes with r.
+    template <int dim>
+    long MeshedBar<dim>::row_of(const typename DoFHandler<dim>::active_cell_iterator &cell) const
+    {
+      return settings_.model == BarModel::axisymmetric ? std::lround(cell->center()[dim - 1] / h[1] - 0.5) : 0;
+    }
+
+    template <int dim>
+    typename MeshedBar<dim>::RowElement
+    MeshedBar<dim>::row_element(const typename DoFHandler<dim>::active_cell_iterator &cell) const
+    {
+      const unsigned nd = fe_->n_dofs_per_cell();
+      RowElement row;
+      row.ke.reinit(nd, nd);
+      FEValues<dim> fv(mapping_, *fe_, QGauss<dim>(settings_.degree + 1),
+                       update_values | update_quadrature_points | update_JxW_values | update_gradients);
+      fv.reinit(cell);
+      element_stiffness(fv, elastic_matrix(settings_), row.ke);
+      element_masses(cell, row);
+      return row;
     }
 
     // Gauss quadrature of Bᵀ D B (fem1d: E A N' N'), weight t or 2πr in 2D.
@@ -298,14 +327,16 @@ namespace kolsky::fem
     // carries no GL weight) the diagonal of the exact consistent mass,
     // scaled to the element's mass (HRZ lumping).
     template <int dim>
-    void MeshedBar<dim>::add_element_mass(const typename DoFHandler<dim>::active_cell_iterator &cell,
-                                          const std::vector<types::global_dof_index> &dofs, FEValues<dim> &fm,
-                                          FEValues<dim> &fm_axis)
+    void MeshedBar<dim>::element_masses(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                                        RowElement &row) const
     {
       const bool on_axis = settings_.model == BarModel::axisymmetric && cell->center()[dim - 1] < 1.0001 * h[1];
-      FEValues<dim> &fmv = on_axis ? fm_axis : fm;
+      const unsigned p = settings_.degree;
+      const UpdateFlags flags = update_values | update_quadrature_points | update_JxW_values;
+      FEValues<dim> fmv(mapping_, *fe_, on_axis ? Quadrature<dim>(QGauss<dim>(p + 2)) : QGaussLobatto<dim>(p + 1),
+                        flags);
       fmv.reinit(cell);
-      const unsigned nd = dofs.size();
+      const unsigned nd = fe_->n_dofs_per_cell();
       std::vector<double> me(nd, 0.0);
       double cell_mass = 0.0;
       for (unsigned q = 0; q < fmv.n_quadrature_points; ++q)
@@ -316,7 +347,8 @@ namespace kolsky::fem
           for (unsigned i = 0; i < nd; ++i)
             me[i] += w * fmv.shape_value(i, q) * fmv.shape_value(i, q);
         }
-      total_mass += cell_mass;
+      row.cell_mass = cell_mass;
+      row.mass.assign(nd, 0.0);
       for (unsigned c = 0; c < unsigned(dim); ++c)
         {
           double sum = 0.0;
@@ -325,7 +357,7 @@ namespace kolsky::fem
               sum += me[i];
           for (unsigned i = 0; i < nd; ++i)
             if (local_component_[i] == c)
-              mass[dofs[i]] += me[i] * cell_mass / sum;
+              row.mass[i] = me[i] * cell_mass / sum;
         }
     }
 

@@ -3,6 +3,8 @@
 
 #include "bar_discretisation.h"
 
+#include <kolsky/fem/sums.h>
+
 #include <stdexcept>
 
 namespace kolsky::fem
@@ -275,7 +277,7 @@ namespace kolsky::fem
     BarEnergy e;
     Vector<double> ku(s.u.size());
     mesh_->apply_stiffness(s.u, ku);
-    e.strain = 0.5 * (s.u * ku);
+    e.strain = 0.5 * dot(s.u, ku);
     for (unsigned i = 0; i < s.u.size(); ++i)
       e.kinetic += 0.5 * mesh_->mass[i] * s.v[i] * s.v[i];
     e.dashpot_absorbed = s.dashpot_work;
@@ -288,7 +290,7 @@ namespace kolsky::fem
     const BarState &s = *state_;
     Vector<double> ku(s.u.size());
     mesh_->apply_stiffness(s.u, ku);
-    double sum = 0.5 * (s.u * ku), c = 0.0;
+    double sum = 0.5 * dot(s.u, ku), c = 0.0;
     for (unsigned i = 0; i < s.u.size(); ++i)
       {
         sum += 0.5 * mesh_->mass[i] * s.v[i] * s.v[i];

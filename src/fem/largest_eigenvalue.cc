@@ -1,4 +1,5 @@
 #include <kolsky/fem/largest_eigenvalue.h>
+#include <kolsky/fem/sums.h>
 
 #include <algorithm>
 #include <cmath>
@@ -86,7 +87,7 @@ namespace kolsky::fem
     std::uniform_real_distribution<double> uni(-1.0, 1.0);
     for (unsigned i : active)
       q[i] = uni(rng);
-    q /= q.l2_norm();
+    q /= l2_norm(q);
     std::vector<double> alpha, beta;
     double beta_prev = 0.0;
     for (unsigned j = 0; j < m_max; ++j)
@@ -96,11 +97,11 @@ namespace kolsky::fem
       apply_stiffness(tmp, w);
       for (unsigned i = 0; i < n; ++i)
         w[i] *= s[i];
-      const double al = q * w;
+      const double al = dot(q, w);
       alpha.push_back(al);
       for (unsigned i = 0; i < n; ++i)
         w[i] -= al * q[i] + beta_prev * q_old[i];
-      const double be = w.l2_norm();
+      const double be = l2_norm(w);
       beta.push_back(be);
       if (be <= 1e-12 * std::abs(al))
         break;

@@ -67,3 +67,26 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_SOURCE_DIR}/bar_wave_fem1d.prm bar_wave ${CMAKE_CURRENT_BINARY_DIR}/progress)
   set_tests_properties(scene.progress_line PROPERTIES TIMEOUT 300)
 endif()
+
+# Every scene gives the same bits on any thread count: a fracturing SHPB run
+# (shpb_splitting cut to its first 60 us in the disc, some 500 broken bonds)
+# and the bars alone, sparse and matrix-free, on 1 and on 2 threads.
+if(shpb IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.shpb_same_bits_on_1_and_2_threads
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thread_count_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/shpb_splitting.prm ${CMAKE_CURRENT_BINARY_DIR}/threads_shpb
+            "Integration/Specimen time=60e-6")
+  set_tests_properties(scene.shpb_same_bits_on_1_and_2_threads PROPERTIES TIMEOUT 300)
+endif()
+if(bar_wave IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.bar_wave_same_bits_on_1_and_2_threads
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thread_count_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/bar_wave_axisymmetric.prm ${CMAKE_CURRENT_BINARY_DIR}/threads_bar_wave
+            "Bar/Stiffness operator=sparse matrix")
+  add_test(NAME scene.bar_wave_matrix_free_same_bits_on_1_and_2_threads
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thread_count_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/bar_wave_axisymmetric.prm ${CMAKE_CURRENT_BINARY_DIR}/threads_bar_wave_mf
+            "Bar/Stiffness operator=matrix-free")
+  set_tests_properties(scene.bar_wave_same_bits_on_1_and_2_threads
+    scene.bar_wave_matrix_free_same_bits_on_1_and_2_threads PROPERTIES TIMEOUT 120)
+endif()

@@ -13,3 +13,6 @@ kolsky_unit_test(NAME test_fem_stiffness_operator
 kolsky_unit_test(NAME test_fem_face_trace
   SOURCES face_trace_test.cc
   DEPENDS kolsky_fem)
+kolsky_unit_test(NAME test_fem_thread_count
+  SOURCES thread_count_test.cc
+  DEPENDS kolsky_fem)
