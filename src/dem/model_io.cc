@@ -1,84 +1,15 @@
 // Checkpoints of the DEM model.
+#include <kolsky/core/binary_record.h>
+#include <kolsky/core/checkpoint_file.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/model.h>
 
-#include <cstring>
-#include <fstream>
 #include <sstream>
-#include <type_traits>
 
 namespace kolsky::dem
 {
   namespace
   {
-    constexpr char magic[] = "KOLSKY-DEM-CHECKPOINT-2";
-
-    class Writer
-    {
-    public:
-      explicit Writer(std::ostream &o) : out(o) {}
-      template <class T>
-      void pod(const T &v)
-      {
-        static_assert(std::is_trivially_copyable_v<T>);
-        out.write(reinterpret_cast<const char *>(&v), sizeof(T));
-      }
-      template <class T>
-      void vec(const std::vector<T> &v)
-      {
-        pod(std::uint64_t(v.size()));
-        if (!v.empty())
-          out.write(reinterpret_cast<const char *>(v.data()), std::streamsize(v.size() * sizeof(T)));
-      }
-      void str(const std::string &s)
-      {
-        pod(std::uint64_t(s.size()));
-        out.write(s.data(), std::streamsize(s.size()));
-      }
-      std::ostream &out;
-    };
-
-    class Reader
-    {
-    public:
-      Reader(std::istream &i, std::string p) : in(i), path(std::move(p)) {}
-      void check()
-      {
-        if (!in)
-          throw core::InputError("DEM checkpoint '" + path + "': the file is truncated or unreadable");
-      }
-      template <class T>
-      void pod(T &v)
-      {
-        in.read(reinterpret_cast<char *>(&v), sizeof(T));
-        check();
-      }
-      template <class T>
-      void vec(std::vector<T> &v)
-      {
-        std::uint64_t n = 0;
-        pod(n);
-        if (n > (std::uint64_t(1) << 40) / sizeof(T))
-          throw core::InputError("DEM checkpoint '" + path + "': an array length is implausible");
-        v.resize(n);
-        if (n)
-          in.read(reinterpret_cast<char *>(v.data()), std::streamsize(n * sizeof(T)));
-        check();
-      }
-      void str(std::string &s)
-      {
-        std::uint64_t n = 0;
-        pod(n);
-        if (n > (1u << 24))
-          throw core::InputError("DEM checkpoint '" + path + "': a string length is implausible");
-        s.resize(n);
-        in.read(s.data(), std::streamsize(n));
-        check();
-      }
-      std::istream &in;
-      std::string path;
-    };
-
     template <class IO, class P>
     void class_fields(IO &io, P &c)
     {
@@ -149,48 +80,62 @@ namespace kolsky::dem
     io.vec(a.held_), io.vec(a.held_fx_), io.vec(a.held_fy_), io.vec(a.held_m_);
   }
 
+  std::string Model::checkpoint_state() const
+  {
+    core::BinaryWriter w;
+    serialize(w, const_cast<Model &>(*this));
+    std::ostringstream rng;
+    rng << rng_;
+    w.str(rng.str());
+    return w.bytes();
+  }
+
+  void Model::restore_checkpoint_state(const std::string &bytes, const std::string &what)
+  {
+    const unsigned threads = opt_.threads, min_blocks = opt_.min_parallel_blocks;
+    core::BinaryReader r(bytes, what);
+    serialize(r, *this);
+    std::string rng;
+    r.str(rng);
+    r.expect_end();
+    std::istringstream(rng) >> rng_;
+    opt_.threads             = threads;
+    opt_.min_parallel_blocks = min_blocks;
+    update_coefficients();
+  }
+
+  core::CheckpointHeader Model::checkpoint_header(const std::string &scene) const
+  {
+    core::CheckpointHeader h;
+    h.scene     = scene;
+    h.particles = p_.size();
+    h.contacts  = c_.i.size();
+    h.step      = steps_;
+    h.time      = time_;
+    return h;
+  }
+
+  void Model::check_checkpoint_counts(const core::CheckpointHeader &header, const std::string &what) const
+  {
+    if (header.particles != p_.size() || header.contacts != c_.i.size())
+      throw core::InputError(what + ": its header records " + std::to_string(header.particles) + " particles and " +
+                             std::to_string(header.contacts) + " contacts, its DEM state holds " +
+                             std::to_string(p_.size()) + " and " + std::to_string(c_.i.size()));
+  }
+
   void Model::save_checkpoint(const std::string &path) const
   {
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out)
-        throw core::InputError("DEM checkpoint '" + path + "': cannot be created");
-      Writer w(out);
-      out.write(magic, sizeof(magic));
-      serialize(w, const_cast<Model &>(*this));
-      std::ostringstream rng;
-      rng << rng_;
-      w.str(rng.str());
-      out.write(magic, sizeof(magic));
-      if (!out)
-        throw core::InputError("DEM checkpoint '" + path + "': writing failed (disk full?)");
-    }
-    // rename so that a crash never leaves half a checkpoint under the real name
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw core::InputError("DEM checkpoint '" + path + "': cannot be renamed into place");
+    core::Checkpoint c;
+    c.header = checkpoint_header("dem model");
+    c.add("dem", checkpoint_state());
+    core::write_checkpoint(path, c);
   }
 
   void Model::load_checkpoint(const std::string &path)
   {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-      throw core::InputError("DEM checkpoint '" + path + "': cannot be opened");
-    char head[sizeof(magic)] = {};
-    in.read(head, sizeof(magic));
-    if (!in || std::memcmp(head, magic, sizeof(magic)) != 0)
-      throw core::InputError("DEM checkpoint '" + path + "': not a Kolsky DEM checkpoint (bad header)");
-    const unsigned threads = opt_.threads, min_blocks = opt_.min_parallel_blocks;
-    Reader r(in, path);
-    serialize(r, *this);
-    std::string rng;
-    r.str(rng);
-    std::istringstream(rng) >> rng_;
-    in.read(head, sizeof(magic));
-    if (!in || std::memcmp(head, magic, sizeof(magic)) != 0)
-      throw core::InputError("DEM checkpoint '" + path + "': the trailer is missing (truncated file)");
-    opt_.threads             = threads;
-    opt_.min_parallel_blocks = min_blocks;
-    update_coefficients();
+    const core::Checkpoint c = core::read_checkpoint(path);
+    const std::string what = "checkpoint '" + path + "'";
+    restore_checkpoint_state(c.section("dem"), what);
+    check_checkpoint_counts(c.header, what);
   }
 } // namespace kolsky::dem

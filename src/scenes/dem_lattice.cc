@@ -1,12 +1,14 @@
 // A bonded DEM lattice in a box, loaded by platens, by held rows or by a
 // velocity pulse: drives the whole DEM engine without the bars, and carries
 // the lattice theory to check it against.
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/contact_class_input.h>
 #include <kolsky/dem/lattice.h>
 #include <kolsky/dem/model.h>
 #include <kolsky/scenes/dem_lattice.h>
 #include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/restart.h>
 #include <kolsky/scenes/time_loop.h>
 
 #include <algorithm>
@@ -87,13 +89,17 @@ namespace kolsky::scenes
           prm.declare("Sample interval", "0", Double(0), "Time between rows of the time series, s; 0 = every 100 steps.");
           prm.declare("Checkpoint interval", "0", Double(0), "Simulated time between checkpoints, s; 0 = none.");
           prm.declare("Restart from", "", Anything(),
-                      "A checkpoint (from 'Checkpoint interval') to continue from instead of building the lattice.");
+                      "A checkpoint (from 'Checkpoint interval') to continue from instead of building the lattice: "
+                      "one of this scene with the same parameters (but for Output, Threads, these two entries and "
+                      "the end time), checked with its header and checksum before the run starts.");
         }
       }
 
       void parse_parameters(const core::ParameterSet &prm_in) override
       {
         auto &prm = const_cast<core::ParameterSet &>(prm_in);
+        identity_ = RestartIdentity("dem_lattice", prm,
+                                    {"DEM output/Checkpoint interval", "DEM output/Restart from", "Integration/End time"});
         {
           auto s   = prm.subsection("Lattice");
           hex_     = prm.get("Packing") == "hexagonal";
@@ -153,6 +159,13 @@ namespace kolsky::scenes
           sample_     = prm.get_double("Sample interval");
           checkpoint_ = prm.get_double("Checkpoint interval");
           restart_    = prm.get("Restart from").empty() ? "" : prm.get_input_file("Restart from");
+          restart_checkpoint_.reset();
+          if (!restart_.empty())
+            {
+              restart_checkpoint_ = std::make_shared<core::Checkpoint>(identity_.read(prm, "Restart from", restart_));
+              restart_entry_ = prm.location("Restart from") + ": " + prm.qualified("Restart from") + " = '" +
+                               prm.get("Restart from") + "'";
+            }
         }
       }
 
@@ -171,6 +184,9 @@ namespace kolsky::scenes
       bool stop_after_failure_ = true, hold_lateral_ = true;
       double sample_ = 0, checkpoint_ = 0;
       std::string restart_;
+      RestartIdentity identity_;
+      std::shared_ptr<const core::Checkpoint> restart_checkpoint_; // read and checked at parse time
+      std::string restart_entry_; // "FILE:LINE: DEM output/Restart from = '...'" for later refusals
 
       friend class LatticeRun;
     };
@@ -189,6 +205,7 @@ namespace kolsky::scenes
       void apply_loading();
       void choose_time_step();
       void measure_geometry();
+      void restore(const core::Checkpoint &checkpoint);
       void open_series();
       void load();
       void report();
@@ -198,6 +215,10 @@ namespace kolsky::scenes
       double row_mean_y(std::size_t row) const;
       void record(double t);
       void report_theory(io::Summary &summary) const;
+      void save_checkpoint() const;
+      // The scene's own state: what it measured so far and its clocks.
+      template <class IO, class R>
+      static void scene_state(IO &io, R &run);
 
       const DemLatticeScene &s_;
       RunContext &ctx_;
@@ -217,6 +238,7 @@ namespace kolsky::scenes
       double sxx_ = 0, sxy_ = 0;
       std::size_t fit_points_ = 0;
       std::uint64_t steps_ = 0;
+      double next_sample_ = 0, next_checkpoint_ = 0; // the clocks of the series rows and the checkpoints
       bool stopped_ = false;
       std::string stop_reason_ = "end time";
     };
@@ -226,8 +248,11 @@ namespace kolsky::scenes
       LatticeRun run(*this, ctx);
       run.build();
       run.apply_loading();
-      run.choose_time_step();
       run.measure_geometry();
+      if (restart_checkpoint_)
+        run.restore(*restart_checkpoint_);
+      else
+        run.choose_time_step();
       run.open_series();
       run.load();
       run.report();
@@ -278,8 +303,46 @@ namespace kolsky::scenes
       else
         for (std::size_t q : l_.left_column)
           model.fix_particle(q, dem::fix_all, 0, 0, 0);
-      if (!s_.restart_.empty())
-        model.load_checkpoint(s_.restart_);
+    }
+
+    /// Continues the run the checkpoint holds: the DEM state and the
+    /// scene's own, the time step in use included (the stable step of the
+    /// restored state differs from the one the run started with).
+    void LatticeRun::restore(const core::Checkpoint &checkpoint)
+    {
+      const std::string &what = s_.restart_entry_;
+      if (checkpoint.header.particles != model_->particles().size())
+        throw core::InputError(what + ": a checkpoint of this lattice, but it holds " +
+                               std::to_string(checkpoint.header.particles) + " particles where this one has " +
+                               std::to_string(model_->particles().size()));
+      model_->restore_checkpoint_state(checkpoint.section("dem"), what);
+      model_->check_checkpoint_counts(checkpoint.header, what);
+      core::BinaryReader r(checkpoint.section("scene"), what);
+      scene_state(r, *this);
+      r.expect_end();
+      ctx_.summary.set("restart.from", s_.restart_);
+      ctx_.summary.set("restart.time_s", model_->time());
+    }
+
+    template <class IO, class R>
+    void LatticeRun::scene_state(IO &io, R &run)
+    {
+      io.pod(run.stable_), io.pod(run.dt_), io.pod(run.h0_);
+      io.pod(run.f_top_), io.pod(run.f_bottom_), io.pod(run.stress_), io.pod(run.strain_);
+      io.pod(run.peak_stress_), io.pod(run.peak_time_), io.pod(run.peak_strain_);
+      io.pod(run.probe_peak_), io.pod(run.probe_time_), io.pod(run.first_crack_time_);
+      io.pod(run.sxx_), io.pod(run.sxy_), io.pod(run.fit_points_), io.pod(run.steps_);
+      io.pod(run.next_sample_), io.pod(run.next_checkpoint_);
+    }
+
+    void LatticeRun::save_checkpoint() const
+    {
+      core::Checkpoint c = s_.identity_.new_checkpoint(model_->checkpoint_header("dem_lattice"));
+      c.add("dem", model_->checkpoint_state());
+      core::BinaryWriter w;
+      scene_state(w, *this);
+      c.add("scene", w.bytes());
+      core::write_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string(), c);
     }
 
     void LatticeRun::choose_time_step()
@@ -325,7 +388,9 @@ namespace kolsky::scenes
 
     /// Steps to the end time, or until the load has fallen below half its
     /// peak after bonds broke (when asked); a row every sample interval (or
-    /// every 100 steps), a checkpoint every checkpoint interval.
+    /// every 100 steps), a checkpoint every checkpoint interval. The clocks
+    /// of both are the run's own (the time, the step count), so that a
+    /// restarted run keeps the schedule of the run it continues.
     void LatticeRun::load()
     {
       dem::Model &model = *model_;
@@ -335,13 +400,18 @@ namespace kolsky::scenes
       phase.goes_on = [this](double t) { return !stopped_ && t < s_.end_ - 0.5 * dt_; };
       phase.step = [this] { return step(); };
       if (s_.sample_ > 0)
-        phase.samplers.push_back(every_interval(0.0, s_.sample_, [this](double t) { record(t); }));
+        phase.samplers.push_back([this](double t) {
+          if (t >= next_sample_)
+            {
+              next_sample_ += s_.sample_;
+              record(t);
+            }
+        });
       else
-        phase.samplers.push_back(every_steps(100, [this](double t) { record(t); }));
-      if (s_.checkpoint_ > 0)
-        phase.samplers.push_back(every_interval(model.time() + s_.checkpoint_, s_.checkpoint_, [this](double) {
-          model_->save_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string());
-        }));
+        phase.samplers.push_back([this](double t) {
+          if (steps_ % 100 == 0)
+            record(t);
+        });
       phase.samplers.push_back([this](double) {
         if (s_.stop_after_failure_ && s_.loading_ != Loading::velocity_pulse && !model_->cracks().empty() &&
             stress_ < 0.5 * peak_stress_)
@@ -350,6 +420,18 @@ namespace kolsky::scenes
             stopped_ = true;
           }
       });
+      if (s_.checkpoint_ > 0)
+        {
+          if (!s_.restart_checkpoint_)
+            next_checkpoint_ = model.time() + s_.checkpoint_;
+          phase.samplers.push_back([this](double t) {
+            if (t >= next_checkpoint_ && !stopped_)
+              {
+                next_checkpoint_ += s_.checkpoint_;
+                save_checkpoint();
+              }
+          });
+        }
       loop.run(phase);
       model.write_cracks(ctx_.results, "/dem/cracks");
       ctx_.results.flush();

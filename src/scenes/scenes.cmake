@@ -1,7 +1,7 @@
 # Each scene: kolsky_scene(NAME <name> SOURCES <files> MODULES <modules it uses>)
 kolsky_scene(NAME analyze_shpb SOURCES analyze_shpb.cc MODULES analysis)
 kolsky_scene(NAME bar_wave SOURCES bar_wave.cc time_loop.cc progress.cc parameter_blocks.cc MODULES fem)
-kolsky_scene(NAME dem_lattice SOURCES dem_lattice.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem)
+kolsky_scene(NAME dem_lattice SOURCES dem_lattice.cc restart.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem)
 kolsky_scene(NAME specimen SOURCES specimen.cc MODULES dem grains)
 kolsky_scene(NAME shpb SOURCES shpb.cc disc_specimen.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem fem coupling grains analysis)
 kolsky_scene(NAME brazilian SOURCES brazilian.cc disc_specimen.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem grains analysis)

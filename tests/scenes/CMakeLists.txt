@@ -90,3 +90,27 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
   set_tests_properties(scene.bar_wave_same_bits_on_1_and_2_threads
     scene.bar_wave_matrix_free_same_bits_on_1_and_2_threads PROPERTIES TIMEOUT 120)
 endif()
+
+# A restart continues the same run: the time step in use and the scene's own
+# measurements come from the checkpoint; a checkpoint that does not belong to
+# the run, or is damaged, is refused (also by --validate). The tension
+# lattice checkpoints at 50 and 100 us and breaks just after 100 us.
+if(dem_lattice IN_LIST KOLSKY_SCENES)
+  set(_restart_prm ${CMAKE_CURRENT_SOURCE_DIR}/dem_lattice_tension.prm)
+  set(_restart_test ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky> ${_restart_prm})
+  set(_checkpoints "DEM output/Checkpoint interval=5e-5")
+  add_test(NAME scene.restart_with_automatic_step_continues_the_same_run
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_automatic same-run ${_checkpoints})
+  add_test(NAME scene.restart_with_fixed_step_keeps_the_scene_measurements
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_fixed same-run ${_checkpoints}
+            "Integration/Time step=1.2e-8" "DEM output/Sample interval=1e-6")
+  add_test(NAME scene.restart_refuses_a_checkpoint_of_another_lattice
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_other_lattice other-lattice ${_checkpoints})
+  add_test(NAME scene.restart_refuses_a_corrupted_checkpoint
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_corrupted corrupted ${_checkpoints})
+  add_test(NAME scene.validate_refuses_a_bad_checkpoint
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_validate validate ${_checkpoints})
+  set_tests_properties(scene.restart_with_automatic_step_continues_the_same_run
+    scene.restart_with_fixed_step_keeps_the_scene_measurements scene.restart_refuses_a_checkpoint_of_another_lattice
+    scene.restart_refuses_a_corrupted_checkpoint scene.validate_refuses_a_bad_checkpoint PROPERTIES TIMEOUT 120)
+endif()

@@ -20,6 +20,7 @@
 // first two in one pass). Call compute_forces() once before
 // the first step (step() does it when needed).
 
+#include <kolsky/core/checkpoint_file.h>
 #include <kolsky/dem/blocks.h>
 #include <kolsky/dem/contact_law.h>
 #include <kolsky/dem/contacts.h>
@@ -156,10 +157,21 @@ namespace kolsky::dem
     std::size_t bytes() const;
 
     // ---- checkpoints ---------------------------------------------------
-    /// Everything the future of the run depends on, in a binary file.
+    /// Everything the future of the run depends on, as the bytes of a
+    /// checkpoint section (core/checkpoint_file.h).
+    std::string checkpoint_state() const;
+    /// Restores checkpoint_state() bytes (threads are kept from this model's
+    /// options). core::InputError "WHAT: ..." when they are not a DEM state.
+    void restore_checkpoint_state(const std::string &bytes, const std::string &what);
+    /// The header of a checkpoint of this model now, written by `scene`.
+    core::CheckpointHeader checkpoint_header(const std::string &scene) const;
+    /// core::InputError "WHAT: ..." unless the header's particle and contact
+    /// counts are this model's (after restore_checkpoint_state).
+    void check_checkpoint_counts(const core::CheckpointHeader &header, const std::string &what) const;
+    /// The model alone in a checkpoint file (header scene "dem model").
     void save_checkpoint(const std::string &path) const;
-    /// Restores a checkpoint written by save_checkpoint (threads are kept
-    /// from this model's options). Throws core::InputError on a bad file.
+    /// Restores a checkpoint written by save_checkpoint. Throws
+    /// core::InputError on a file that is not one, is damaged or truncated.
     void load_checkpoint(const std::string &path);
 
   private:

@@ -1,3 +1,4 @@
 kolsky_unit_test(NAME test_core_parameters SOURCES parameters_test.cc DEPENDS kolsky_core)
 kolsky_unit_test(NAME test_core_csv_table SOURCES csv_table_test.cc DEPENDS kolsky_core)
 kolsky_unit_test(NAME test_core_cell_grid SOURCES cell_grid_test.cc DEPENDS kolsky_core)
+kolsky_unit_test(NAME test_core_checkpoint_file SOURCES checkpoint_file_test.cc DEPENDS kolsky_core)
