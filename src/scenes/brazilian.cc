@@ -3,12 +3,14 @@
 // compression of a block (its E = 42.3 GPa, nu = 0.21 and 129.6 MPa), the
 // calibration counterparts of the SHPB scene.
 #include <kolsky/analysis/equilibrium.h>
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/measurement.h>
 #include <kolsky/scenes/brazilian.h>
 #include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/restart.h>
 #include <kolsky/scenes/time_loop.h>
 
 #include <algorithm>
@@ -16,11 +18,13 @@
 #include <cmath>
 #include <iostream>
 #include <numeric>
+#include <type_traits>
 
 namespace kolsky::scenes
 {
   namespace
   {
+    using dealii::Patterns::Anything;
     using dealii::Patterns::Double;
     using dealii::Patterns::List;
     using clock_type = std::chrono::steady_clock;
@@ -84,6 +88,11 @@ namespace kolsky::scenes
       SpecimenGaugePlaces gauges;
       double sample_interval = 2e-6, equilibrium_tolerance = 0.05;
       CrackPatternSettings crack_pattern;
+      double checkpoint_interval = 0;
+      std::string restart;
+      RestartIdentity identity;
+      std::shared_ptr<const core::Checkpoint> restart_checkpoint; // read and checked at parse time
+      std::string restart_entry; // "FILE:LINE: Checkpoints/Restart from = '...'" for later refusals
     };
 
     class PlatenTestScene : public Scene
@@ -136,10 +145,21 @@ namespace kolsky::scenes
                     "P2)| within this.");
       }
       CrackPatternSettings::declare(prm);
+      {
+        auto s = prm.subsection("Checkpoints");
+        prm.declare("Interval", "0", Double(0),
+                    "Simulated time between checkpoints (dem_checkpoint.bin in the results folder), s; 0 = none.");
+        prm.declare("Restart from", "", Anything(),
+                    "A checkpoint (from 'Interval') to continue from: one of this scene with the same parameters "
+                    "(but for Output, Threads, these two entries and the maximum time), checked with its header "
+                    "and checksum before the run starts. The specimen is built again, then takes the saved state.");
+      }
     }
 
     void PlatenTestScene::parse_parameters(const core::ParameterSet &prm)
     {
+      s_.identity = RestartIdentity(test_ == PlatenTest::uniaxial ? "uniaxial_compression" : "brazilian", prm,
+                                    {"Checkpoints/Interval", "Checkpoints/Restart from", "Integration/Maximum time"});
       bool built = true;
       {
         auto s = prm.subsection("Specimen source");
@@ -173,6 +193,18 @@ namespace kolsky::scenes
         s_.equilibrium_tolerance = prm.get_positive("Equilibrium tolerance");
       }
       s_.crack_pattern.parse(prm);
+      {
+        auto s = prm.subsection("Checkpoints");
+        s_.checkpoint_interval = prm.get_double("Interval");
+        s_.restart = prm.get("Restart from").empty() ? "" : prm.get_input_file("Restart from");
+        s_.restart_checkpoint.reset();
+        if (!s_.restart.empty())
+          {
+            s_.restart_checkpoint = std::make_shared<core::Checkpoint>(s_.identity.read(prm, "Restart from", s_.restart));
+            s_.restart_entry = prm.location("Restart from") + ": " + prm.qualified("Restart from") + " = '" +
+                               prm.get("Restart from") + "'";
+          }
+      }
     }
 
     /// One run of a platen test: the parts it builds and the records it
@@ -191,6 +223,7 @@ namespace kolsky::scenes
       void build_specimen();
       void place_platens_and_gauges();
       void choose_time_step();
+      void restore(const core::Checkpoint &checkpoint);
       void open_series();
       void load();
       void report_strength();
@@ -202,6 +235,11 @@ namespace kolsky::scenes
       std::size_t add_platen(double x, double direction, const std::string &name);
       double step();
       void record(double t);
+      void report_time_step();
+      void save_checkpoint() const;
+      // The scene's own state: what it measured and kept so far, its clocks.
+      template <class IO, class R>
+      static void scene_state(IO &io, R &run);
 
       PlatenTestSettings &s_;
       RunContext &ctx_;
@@ -219,8 +257,10 @@ namespace kolsky::scenes
       double post_peak_closing_ = 0;
       std::size_t left_ = 0, right_ = 0;
       std::vector<dem::StrainGauge> gauges_;
-      double dt_ = 0;
+      double dt_ = 0, stable_ = 0;
+      std::string limiter_;
       io::TimeSeries *series_ = nullptr;
+      double next_sample_ = 0, next_checkpoint_ = 0; // the clocks of the series rows and the checkpoints
 
       // the state after the last step
       double f_left_ = 0, f_right_ = 0, sigma_ = 0;
@@ -239,7 +279,10 @@ namespace kolsky::scenes
       PlatenTestRun run(test_, s_, ctx);
       run.build_specimen();
       run.place_platens_and_gauges();
-      run.choose_time_step();
+      if (s_.restart_checkpoint)
+        run.restore(*s_.restart_checkpoint);
+      else
+        run.choose_time_step();
       run.open_series();
       run.load();
       run.report_strength();
@@ -300,8 +343,8 @@ namespace kolsky::scenes
     void PlatenTestRun::choose_time_step()
     {
       dem::Model &model = *model_;
-      const double stable = model.stable_time_step();
-      dt_ = stable;
+      stable_ = model.stable_time_step();
+      dt_ = stable_;
       if (s_.integration.time_step > 0)
         {
           model.check_time_step(s_.integration.time_step, "time step (Integration/Time step)");
@@ -309,14 +352,68 @@ namespace kolsky::scenes
         }
       model.compute_forces();
       model.reset_energy_account();
+      limiter_ = model.stable_time_step_limiter();
+      report_time_step();
+    }
+
+    /// Continues the run the checkpoint holds on the specimen built again:
+    /// the DEM state, the time step in use and the samples kept for the
+    /// analysis after the run.
+    void PlatenTestRun::restore(const core::Checkpoint &checkpoint)
+    {
+      const std::string &what = s_.restart_entry;
+      if (checkpoint.header.particles != model_->particles().size())
+        throw core::InputError(what + ": a checkpoint of this specimen, but it holds " +
+                               std::to_string(checkpoint.header.particles) + " particles where this one has " +
+                               std::to_string(model_->particles().size()));
+      model_->restore_checkpoint_state(checkpoint.section("dem"), what);
+      model_->check_checkpoint_counts(checkpoint.header, what);
+      core::BinaryReader r(checkpoint.section("scene"), what);
+      scene_state(r, *this);
+      r.expect_end();
+      report_time_step();
+      S.set("restart.from", s_.restart);
+      S.set("restart.time_s", model_->time());
+    }
+
+    template <class IO, class R>
+    void PlatenTestRun::scene_state(IO &io, R &run)
+    {
+      io.pod(run.dt_), io.pod(run.stable_), io.str(run.limiter_);
+      io.pod(run.f_left_), io.pod(run.f_right_), io.pod(run.sigma_), io.pod(run.failed_);
+      io.vec(run.time_), io.vec(run.force_left_), io.vec(run.force_right_), io.vec(run.kinetic_share_);
+      std::uint64_t gauges = run.eps_xx_.size();
+      io.pod(gauges);
+      if constexpr (!std::is_const_v<R>)
+        run.eps_xx_.resize(gauges), run.eps_yy_.resize(gauges);
+      for (std::uint64_t g = 0; g < gauges; ++g)
+        io.vec(run.eps_xx_[g]), io.vec(run.eps_yy_[g]);
+      io.pod(run.peak_), io.pod(run.peak_time_), io.pod(run.peak_left_), io.pod(run.peak_right_);
+      io.pod(run.shear_), io.pod(run.cracks_seen_);
+      io.pod(run.next_sample_), io.pod(run.next_checkpoint_);
+    }
+
+    void PlatenTestRun::save_checkpoint() const
+    {
+      core::Checkpoint c = s_.identity.new_checkpoint(model_->checkpoint_header(scene_));
+      c.add("dem", model_->checkpoint_state());
+      core::BinaryWriter w;
+      scene_state(w, *this);
+      c.add("scene", w.bytes());
+      core::write_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string(), c);
+    }
+
+    void PlatenTestRun::report_time_step()
+    {
+      const dem::Model &model = *model_;
       build_seconds_ = std::chrono::duration<double>(clock_type::now() - build_start_).count();
       const double damping = s_.integration.local_damping;
       S.set("platens.velocity_m_per_s", s_.platens.velocity);
       S.set("platens.friction", s_.platens.friction);
       S.set("integration.local_damping", damping);
       S.set("time_step.s", dt_);
-      S.set("time_step.stable_s", stable);
-      S.set("time_step.limited_by", model.stable_time_step_limiter());
+      S.set("time_step.stable_s", stable_);
+      S.set("time_step.limited_by", limiter_);
       std::cout << scene_ << ": " << model.particles().size() << " particles in " << disc_.grains
                 << " grains; step " << dt_ << " s; platens at " << s_.platens.velocity
                 << " m/s each, local damping " << damping << std::endl;
@@ -351,7 +448,8 @@ namespace kolsky::scenes
     /// The platens close until the specimen fails (past its peak by the
     /// post-peak travel and below the post-peak fraction, with bonds broken)
     /// or the maximum time; a row of the series at every sample interval and
-    /// at failure.
+    /// at failure, a checkpoint every checkpoint interval, both on clocks a
+    /// restarted run takes over.
     void PlatenTestRun::load()
     {
       const auto loop_start = clock_type::now();
@@ -360,8 +458,25 @@ namespace kolsky::scenes
       closing.name = "platens closing";
       closing.goes_on = [this](double t) { return !failed_ && t < s_.max_time; };
       closing.step = [this] { return step(); };
-      closing.samplers = {
-        every_interval(0.0, s_.sample_interval, [this](double t) { record(t); }, [this] { return failed_; })};
+      closing.samplers = {[this](double t) {
+        if (t >= next_sample_ || failed_)
+          {
+            next_sample_ += s_.sample_interval;
+            record(t);
+          }
+      }};
+      if (s_.checkpoint_interval > 0)
+        {
+          if (!s_.restart_checkpoint)
+            next_checkpoint_ = model_->time() + s_.checkpoint_interval;
+          closing.samplers.push_back([this](double t) {
+            if (t >= next_checkpoint_ && !failed_)
+              {
+                next_checkpoint_ += s_.checkpoint_interval;
+                save_checkpoint();
+              }
+          });
+        }
       closing.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
       loop.run(closing);
       loop_seconds_ = std::chrono::duration<double>(clock_type::now() - loop_start).count();

@@ -101,6 +101,10 @@ namespace kolsky::scenes
       {
         prm.fail(entry, "a checkpoint of this run, but " + e.reason());
       }
+    catch (const core::InputError &e) // a checksum that matches bytes this build does not read
+      {
+        prm.fail(entry, std::string("a checkpoint of this run, but ") + e.what());
+      }
     if (c.header.scene != scene_)
       prm.fail(entry, "a checkpoint of scene '" + scene_ + "', but it was written by '" + c.header.scene + "'");
     if (c.header.parameters_digest != digest_)

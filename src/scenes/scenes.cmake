@@ -4,6 +4,6 @@ kolsky_scene(NAME bar_wave SOURCES bar_wave.cc time_loop.cc progress.cc paramete
 kolsky_scene(NAME dem_lattice SOURCES dem_lattice.cc restart.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem)
 kolsky_scene(NAME specimen SOURCES specimen.cc MODULES dem grains)
 kolsky_scene(NAME shpb SOURCES shpb.cc disc_specimen.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem fem coupling grains analysis)
-kolsky_scene(NAME brazilian SOURCES brazilian.cc disc_specimen.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem grains analysis)
+kolsky_scene(NAME brazilian SOURCES brazilian.cc restart.cc disc_specimen.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem grains analysis)
 # The block's uniaxial compression shares the Brazilian scene's platens.
-kolsky_scene(NAME uniaxial_compression SOURCES brazilian.cc disc_specimen.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem grains analysis)
+kolsky_scene(NAME uniaxial_compression SOURCES brazilian.cc restart.cc disc_specimen.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem grains analysis)

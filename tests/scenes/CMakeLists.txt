@@ -100,17 +100,39 @@ if(dem_lattice IN_LIST KOLSKY_SCENES)
   set(_restart_test ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky> ${_restart_prm})
   set(_checkpoints "DEM output/Checkpoint interval=5e-5")
   add_test(NAME scene.restart_with_automatic_step_continues_the_same_run
-    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_automatic same-run ${_checkpoints})
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_automatic same-run "DEM output/Restart from" ${_checkpoints})
   add_test(NAME scene.restart_with_fixed_step_keeps_the_scene_measurements
-    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_fixed same-run ${_checkpoints}
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_fixed same-run "DEM output/Restart from" ${_checkpoints}
             "Integration/Time step=1.2e-8" "DEM output/Sample interval=1e-6")
   add_test(NAME scene.restart_refuses_a_checkpoint_of_another_lattice
-    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_other_lattice other-lattice ${_checkpoints})
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_other_lattice other-lattice "DEM output/Restart from" ${_checkpoints})
   add_test(NAME scene.restart_refuses_a_corrupted_checkpoint
-    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_corrupted corrupted ${_checkpoints})
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_corrupted corrupted "DEM output/Restart from" ${_checkpoints})
   add_test(NAME scene.validate_refuses_a_bad_checkpoint
-    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_validate validate ${_checkpoints})
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_validate validate "DEM output/Restart from" ${_checkpoints})
   set_tests_properties(scene.restart_with_automatic_step_continues_the_same_run
     scene.restart_with_fixed_step_keeps_the_scene_measurements scene.restart_refuses_a_checkpoint_of_another_lattice
     scene.restart_refuses_a_corrupted_checkpoint scene.validate_refuses_a_bad_checkpoint PROPERTIES TIMEOUT 120)
+endif()
+
+# The platen scenes continue a run the same way (the disc fails at 280 us
+# with platens at 0.2 m/s; the checkpoint at 150 us comes before its peak).
+if(brazilian IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.brazilian_restart_continues_the_same_run
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm ${CMAKE_CURRENT_BINARY_DIR}/restart_brazilian same-run
+            "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1.5e-4")
+  add_test(NAME scene.brazilian_restart_refuses_a_corrupted_checkpoint
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm ${CMAKE_CURRENT_BINARY_DIR}/restart_brazilian_corrupted
+            corrupted "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1.5e-4")
+  set_tests_properties(scene.brazilian_restart_continues_the_same_run
+    scene.brazilian_restart_refuses_a_corrupted_checkpoint PROPERTIES TIMEOUT 300)
+endif()
+if(uniaxial_compression IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.uniaxial_compression_restart_continues_the_same_run
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/uniaxial_compression.prm ${CMAKE_CURRENT_BINARY_DIR}/restart_uniaxial same-run
+            "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1e-4")
+  set_tests_properties(scene.uniaxial_compression_restart_continues_the_same_run PROPERTIES TIMEOUT 300)
 endif()

@@ -2,18 +2,20 @@
 """Restarts a dem_lattice run from its own checkpoint, or from one that does
 not belong to it, and checks what the restart does.
 
-usage: restart_test.py KOLSKY PRM WORKDIR CASE [PATH=VALUE ...]
+usage: restart_test.py KOLSKY PRM WORKDIR CASE RESTART_ENTRY [PATH=VALUE ...]
 
 A first run of PRM (with the PATH=VALUE overrides, which must ask for
 checkpoints) runs uninterrupted and leaves its last checkpoint, taken before
-its end. CASE is then one of
+its end; RESTART_ENTRY is the scene's entry that names a checkpoint to
+restart from ("DEM output/Restart from"). CASE is then one of
   same-run        the restart from that checkpoint gives the uninterrupted
                   run's summary (apart from wall times and the restart's own
                   record), the same series rows from the checkpoint on, bit
-                  for bit, the same crack log, and the modulus of the
-                  lattice theory (within 2 %);
-  other-lattice   a restart with another lattice size is refused: exit 2, one
-                  line naming the entry and the parameter that differs;
+                  for bit, the same crack log, and (dem_lattice) the modulus
+                  of the lattice theory (within 2 %);
+  other-lattice   (dem_lattice) a restart with another lattice size is
+                  refused: exit 2, one line naming the entry and the
+                  parameter that differs;
   corrupted       a restart from the checkpoint with 4 bytes overwritten is
                   refused: exit 2, one line naming the entry and the damage;
   validate        `--validate` refuses the damaged checkpoint the same way and
@@ -28,7 +30,7 @@ import sys
 import h5py
 import numpy
 
-RUN_KEYS = ('run.wall_time_s',)
+RUN_KEYS = ('run.wall_time_s', 'packing.build_time_s', 'grains.build_time_s')
 
 
 def flatten(node, prefix=''):
@@ -79,26 +81,28 @@ def refused(done, words):
     return failures
 
 
-def same_run(binary, prm, first, checkpoint, workdir, sets):
+def same_run(binary, prm, first, checkpoint, workdir, sets, restart):
     restarted = os.path.join(workdir, 'restarted')
-    done = run(binary, prm, restarted, sets, ['DEM output/Restart from=' + checkpoint])
+    done = run(binary, prm, restarted, sets, [restart + checkpoint])
     if done.returncode != 0:
         return ['the restart exited with %d' % done.returncode]
     failures = []
     a, b = summary(first), summary(restarted)
     start = b.get('restart.time_s')
-    if start is None or not 0 < start < a['run.end_time_s']:
+    end = a.get('run.end_time_s', a.get('time.end_s'))  # dem_lattice, the platen scenes
+    if start is None or not 0 < start < end:
         failures.append('the restart does not record a start (restart.time_s) within the run')
         start = 0.0
     for key in sorted(set(a) | set(b)):
-        if key in RUN_KEYS or key.startswith('restart.'):
+        if key in RUN_KEYS or key.startswith(('restart.', 'wall_time_s.')):
             continue
         if a.get(key) != b.get(key):
             failures.append('summary %s: %r uninterrupted, %r restarted' % (key, a.get(key), b.get(key)))
     (rows_a, cracks_a), (rows_b, cracks_b) = series(first), series(restarted)
     for name, columns in rows_b.items():
         times = rows_a[name]['time']
-        k = int(numpy.searchsorted(times, start, side='right'))
+        # the rows after the checkpoint's step (the summary prints its time to 10 digits)
+        k = int(numpy.searchsorted(times, start * (1 + 1e-9), side='right'))
         for column, values in columns.items():
             if rows_a[name][column][k:].tobytes() != values.tobytes():
                 failures.append('series %s/%s: the restart\'s %d rows are not the uninterrupted run\'s last %d'
@@ -106,17 +110,16 @@ def same_run(binary, prm, first, checkpoint, workdir, sets):
     for column in cracks_a:
         if cracks_a[column].tobytes() != cracks_b[column].tobytes():
             failures.append('crack log %s differs' % column)
-    if abs(b['response.modulus_Pa'] / b['theory.modulus_Pa'] - 1) > 0.02:
+    if 'theory.modulus_Pa' in b and abs(b['response.modulus_Pa'] / b['theory.modulus_Pa'] - 1) > 0.02:
         failures.append('the restart\'s modulus %g Pa is not the lattice theory\'s %g Pa'
                         % (b['response.modulus_Pa'], b['theory.modulus_Pa']))
-    print('restarted at t = %g s; %d cracks, modulus %g Pa' %
-          (start, b['cracks.total'], b['response.modulus_Pa']))
+    print('restarted at t = %g s; %d cracks' % (start, b['cracks.total']))
     return failures
 
 
 def main():
-    binary, prm, workdir, case = sys.argv[1:5]
-    sets = sys.argv[5:]
+    binary, prm, workdir, case, entry = sys.argv[1:6]
+    sets = sys.argv[6:]
     shutil.rmtree(workdir, ignore_errors=True)
     os.makedirs(workdir)
     first = os.path.join(workdir, 'uninterrupted')
@@ -132,20 +135,20 @@ def main():
     with open(damaged, 'r+b') as f:
         f.seek(os.path.getsize(damaged) // 2)
         f.write(b'\xde\xad\xbe\xef')
-    restart = 'DEM output/Restart from='
+    restart = entry + '='
     if case == 'same-run':
-        failures = same_run(binary, prm, first, checkpoint, workdir, sets)
+        failures = same_run(binary, prm, first, checkpoint, workdir, sets, restart)
     elif case == 'other-lattice':
         done = run(binary, prm, os.path.join(workdir, 'other'), sets, [restart + checkpoint, 'Lattice/Columns=20'])
-        failures = refused(done, ['DEM output/Restart from', 'Lattice/Columns = 30', 'this run has 20'])
+        failures = refused(done, [entry, 'Lattice/Columns = 30', 'this run has 20'])
     elif case == 'corrupted':
         done = run(binary, prm, os.path.join(workdir, 'corrupted'), sets, [restart + damaged])
-        failures = refused(done, ['DEM output/Restart from', 'damaged'])
+        failures = refused(done, [entry, 'damaged'])
         if os.path.exists(os.path.join(workdir, 'corrupted', 'summary.json')):
             failures.append('the refused run wrote a summary')
     elif case == 'validate':
         command = [binary, '--validate', prm] + sum([['--set', s] for s in sets], [])
-        failures = refused(kolsky(command + ['--set', restart + damaged]), ['DEM output/Restart from', 'damaged'])
+        failures = refused(kolsky(command + ['--set', restart + damaged]), [entry, 'damaged'])
         if kolsky(command + ['--set', restart + checkpoint]).returncode != 0:
             failures.append('--validate refuses the intact checkpoint')
     else:
