@@ -94,4 +94,72 @@ if(dem_lattice IN_LIST KOLSKY_SCENES AND analyze_shpb IN_LIST KOLSKY_SCENES)
               ${CMAKE_CURRENT_BINARY_DIR}/${name})
     set_tests_properties(scene.${name} PROPERTIES TIMEOUT 300)
   endforeach()
+
+# Every scene gives the same bits on any thread count: a fracturing SHPB run
+# (shpb_splitting cut to its first 60 us in the disc, some 500 broken bonds)
+# and the bars alone, sparse and matrix-free, on 1 and on 2 threads.
+if(shpb IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.shpb_same_bits_on_1_and_2_threads
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thread_count_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/shpb_splitting.prm ${CMAKE_CURRENT_BINARY_DIR}/threads_shpb
+            "Integration/Specimen time=60e-6")
+  set_tests_properties(scene.shpb_same_bits_on_1_and_2_threads PROPERTIES TIMEOUT 300)
+endif()
+if(bar_wave IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.bar_wave_same_bits_on_1_and_2_threads
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thread_count_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/bar_wave_axisymmetric.prm ${CMAKE_CURRENT_BINARY_DIR}/threads_bar_wave
+            "Bar/Stiffness operator=sparse matrix")
+  add_test(NAME scene.bar_wave_matrix_free_same_bits_on_1_and_2_threads
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thread_count_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/bar_wave_axisymmetric.prm ${CMAKE_CURRENT_BINARY_DIR}/threads_bar_wave_mf
+            "Bar/Stiffness operator=matrix-free")
+  set_tests_properties(scene.bar_wave_same_bits_on_1_and_2_threads
+    scene.bar_wave_matrix_free_same_bits_on_1_and_2_threads PROPERTIES TIMEOUT 120)
+endif()
+
+# A restart continues the same run: the time step in use and the scene's own
+# measurements come from the checkpoint; a checkpoint that does not belong to
+# the run, or is damaged, is refused (also by --validate). The tension
+# lattice checkpoints at 50 and 100 us and breaks just after 100 us.
+if(dem_lattice IN_LIST KOLSKY_SCENES)
+  set(_restart_prm ${CMAKE_CURRENT_SOURCE_DIR}/dem_lattice_tension.prm)
+  set(_restart_test ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky> ${_restart_prm})
+  set(_checkpoints "DEM output/Checkpoint interval=5e-5")
+  add_test(NAME scene.restart_with_automatic_step_continues_the_same_run
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_automatic same-run "DEM output/Restart from" ${_checkpoints})
+  add_test(NAME scene.restart_with_fixed_step_keeps_the_scene_measurements
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_fixed same-run "DEM output/Restart from" ${_checkpoints}
+            "Integration/Time step=1.2e-8" "DEM output/Sample interval=1e-6")
+  add_test(NAME scene.restart_refuses_a_checkpoint_of_another_lattice
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_other_lattice other-lattice "DEM output/Restart from" ${_checkpoints})
+  add_test(NAME scene.restart_refuses_a_corrupted_checkpoint
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_corrupted corrupted "DEM output/Restart from" ${_checkpoints})
+  add_test(NAME scene.validate_refuses_a_bad_checkpoint
+    COMMAND ${_restart_test} ${CMAKE_CURRENT_BINARY_DIR}/restart_validate validate "DEM output/Restart from" ${_checkpoints})
+  set_tests_properties(scene.restart_with_automatic_step_continues_the_same_run
+    scene.restart_with_fixed_step_keeps_the_scene_measurements scene.restart_refuses_a_checkpoint_of_another_lattice
+    scene.restart_refuses_a_corrupted_checkpoint scene.validate_refuses_a_bad_checkpoint PROPERTIES TIMEOUT 120)
+endif()
+
+# The platen scenes continue a run the same way (the disc fails at 280 us
+# with platens at 0.2 m/s; the checkpoint at 150 us comes before its peak).
+if(brazilian IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.brazilian_restart_continues_the_same_run
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm ${CMAKE_CURRENT_BINARY_DIR}/restart_brazilian same-run
+            "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1.5e-4")
+  add_test(NAME scene.brazilian_restart_refuses_a_corrupted_checkpoint
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm ${CMAKE_CURRENT_BINARY_DIR}/restart_brazilian_corrupted
+            corrupted "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1.5e-4")
+  set_tests_properties(scene.brazilian_restart_continues_the_same_run
+    scene.brazilian_restart_refuses_a_corrupted_checkpoint PROPERTIES TIMEOUT 300)
+endif()
+if(uniaxial_compression IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.uniaxial_compression_restart_continues_the_same_run
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/uniaxial_compression.prm ${CMAKE_CURRENT_BINARY_DIR}/restart_uniaxial same-run
+            "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1e-4")
+  set_tests_properties(scene.uniaxial_compression_restart_continues_the_same_run PROPERTIES TIMEOUT 300)
 endif()
