@@ -76,7 +76,7 @@ namespace kolsky::dem
     io.pod(m.forces_valid_), io.pod(list.skin_);
     EnergyAccount &a = m.account_;
     io.pod(a.slip), io.pod(a.local_damping), io.pod(a.viscous_damping), io.pod(a.broken), io.pod(a.initial);
-    io.pod(a.held_work), io.pod(m.last_dt_), io.pod(a.started);
+    io.pod(a.held_work), io.pod(a.external_work), io.pod(m.last_dt_), io.pod(a.started);
     io.vec(a.held_), io.vec(a.held_fx_), io.vec(a.held_fy_), io.vec(a.held_m_);
   }
 
