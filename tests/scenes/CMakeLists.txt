@@ -94,6 +94,7 @@ if(dem_lattice IN_LIST KOLSKY_SCENES AND analyze_shpb IN_LIST KOLSKY_SCENES)
               ${CMAKE_CURRENT_BINARY_DIR}/${name})
     set_tests_properties(scene.${name} PROPERTIES TIMEOUT 300)
   endforeach()
+endif()
 
 # Every scene gives the same bits on any thread count: a fracturing SHPB run
 # (shpb_splitting cut to its first 60 us in the disc, some 500 broken bonds)
