@@ -10,6 +10,9 @@ namespace kolsky::scenes
   void BarChoice::declare(core::ParameterSet &prm, const std::string &subsection, const fem::BarSettings &defaults,
                           const fem::BarInput::Options &options)
   {
+#if !KOLSKY_HAVE_PARTICLE_BARS
+    fem::BarInput::declare(prm, subsection, defaults, options);
+#else
     fem::BarInput::Options with_particles = options;
     with_particles.other_models = "particles";
     with_particles.other_models_help = "particles: the paper's bar of equal bonded disks in square packing "
@@ -29,6 +32,7 @@ namespace kolsky::scenes
     prm.declare("Bond stiffness ratio", "2.5", Double(0), "particles: kbar_n / kbar_s of the bonds.");
     prm.declare("Gauge radius", "2.5e-3", Double(0),
                 "particles: radius of the measurement circles that are the bar's gauges, m.");
+#endif
   }
 
   BarChoice BarChoice::parse(const core::ParameterSet &prm, const std::string &subsection, const std::string &name,
@@ -44,6 +48,7 @@ namespace kolsky::scenes
         choice.fe = fem::BarInput::parse(prm, subsection, name, options);
         return choice;
       }
+#if KOLSKY_HAVE_PARTICLE_BARS
     auto s = prm.subsection(subsection);
     dem::ParticleBarSettings &p = choice.particle;
     p.name = name;
@@ -67,6 +72,7 @@ namespace kolsky::scenes
         p.loaded_end_absorbs_after_pulse = prm.get_bool("Loaded end absorbs after pulse");
       }
     p.safety_factor = prm.get_positive("Safety factor");
+#endif
     return choice;
   }
 } // namespace kolsky::scenes

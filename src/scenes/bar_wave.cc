@@ -1,7 +1,9 @@
 // One bar (FE or particles), a pulse and gauges, checked against the theory
 // of its model.
 #include <kolsky/core/input_error.h>
-#include <kolsky/dem/particle_bar.h>
+#if KOLSKY_HAVE_PARTICLE_BARS
+#  include <kolsky/dem/particle_bar.h>
+#endif
 #include <kolsky/fem/bar.h>
 #include <kolsky/fem/bar_input.h>
 #include <kolsky/fem/dispersion.h>
@@ -98,6 +100,7 @@ namespace kolsky::scenes
       void parse_parameters(const core::ParameterSet &prm) override
       {
         choice_ = BarChoice::parse(prm, "Bar", "bar", {});
+#if KOLSKY_HAVE_PARTICLE_BARS
         if (choice_.particles)
           {
             // the common entries, for the checks and the theory below
@@ -106,6 +109,7 @@ namespace kolsky::scenes
             bar_.end_condition[1] = choice_.particle.far_end_dashpot ? fem::EndCondition::dashpot : fem::EndCondition::free;
           }
         else
+#endif
           bar_ = choice_.fe;
         const fem::PulseInput pulse = fem::PulseInput::parse(prm);
         shape_ = pulse.shape;
@@ -333,6 +337,7 @@ namespace kolsky::scenes
       double striker_velocity_ = 0, striker_length_ = 0;
     };
 
+#if KOLSKY_HAVE_PARTICLE_BARS
     /// The paper's bar of bonded disks; its theory is the square lattice's
     /// (dem/square_lattice.h): the chain's dispersion, and different speeds
     /// and moduli in compression and in tension.
@@ -418,6 +423,7 @@ namespace kolsky::scenes
       dem::ParticleBar bar_;
       double gauge_radius_;
     };
+#endif
 
     /// One run of the scene: the bar, the gauges' records, and their
     /// comparison with the theories of the bar's model.
@@ -469,6 +475,7 @@ namespace kolsky::scenes
     void BarWaveRun::build()
     {
       striker_ = s_.shape_ == "striker";
+#if KOLSKY_HAVE_PARTICLE_BARS
       if (s_.choice_.particles)
         {
           dem::ParticleBarSettings p = s_.choice_.particle;
@@ -479,6 +486,7 @@ namespace kolsky::scenes
             std::cerr << "kolsky: note: " << note << std::endl;
         }
       else
+#endif
         bar_ = std::make_unique<FeWaveBar>(s_.bar_, s_, striker_, s_.pulse_, s_.striker_length_, s_.striker_velocity_,
                                            s_.contact_stiffness_);
       for (std::size_t g = 0; g < s_.gauge_names_.size(); ++g)

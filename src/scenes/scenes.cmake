@@ -1,6 +1,11 @@
 # Each scene: kolsky_scene(NAME <name> SOURCES <files> MODULES <modules it uses>)
 kolsky_scene(NAME analyze_shpb SOURCES analyze_shpb.cc MODULES analysis)
-kolsky_scene(NAME bar_wave SOURCES bar_wave.cc bar_choice.cc time_loop.cc progress.cc parameter_blocks.cc MODULES fem dem)
+kolsky_scene(NAME bar_wave SOURCES bar_wave.cc bar_choice.cc time_loop.cc progress.cc parameter_blocks.cc MODULES fem)
+# bar_wave offers the particle bar (Bar/Model = particles) when dem is built.
+if(bar_wave IN_LIST KOLSKY_SCENES AND TARGET kolsky_dem)
+  list(APPEND scene_modules kolsky_dem)
+  list(APPEND scene_definitions KOLSKY_HAVE_PARTICLE_BARS=1)
+endif()
 kolsky_scene(NAME dem_lattice SOURCES dem_lattice.cc dem_guards.cc restart.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem)
 kolsky_scene(NAME specimen SOURCES specimen.cc MODULES dem grains)
 kolsky_scene(NAME shpb SOURCES shpb.cc disc_specimen.cc dem_guards.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem fem coupling grains analysis)

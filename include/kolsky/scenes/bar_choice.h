@@ -1,8 +1,10 @@
 #pragma once
 
 #include <kolsky/core/parameters.h>
-#include <kolsky/dem/particle_bar.h>
 #include <kolsky/fem/bar_input.h>
+#if KOLSKY_HAVE_PARTICLE_BARS
+#  include <kolsky/dem/particle_bar.h>
+#endif
 
 #include <string>
 
@@ -13,12 +15,15 @@ namespace kolsky::scenes
   /// doc/model.md 3.2). Both read the subsection's Length, Diameter (the
   /// strip's width for particles), Thickness, Far end, Loaded end absorbs
   /// after pulse and Safety factor; the particle entries sit beside the FE
-  /// ones and are read only for `particles`.
+  /// ones and are read only for `particles`. A build without the dem module
+  /// offers the FE models only.
   struct BarChoice
   {
     bool particles = false;
     fem::BarSettings fe;               ///< the FE bar (when !particles)
+#if KOLSKY_HAVE_PARTICLE_BARS
     dem::ParticleBarSettings particle; ///< the particle bar (when particles)
+#endif
     double gauge_radius = 2.5e-3;      ///< m, the measurement circles of a particle bar
 
     static void declare(core::ParameterSet &prm, const std::string &subsection, const fem::BarSettings &defaults,
