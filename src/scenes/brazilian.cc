@@ -366,14 +366,7 @@ namespace kolsky::scenes
     /// analysis after the run.
     void PlatenTestRun::restore(const core::Checkpoint &checkpoint)
     {
-      const std::string &what = s_.restart_entry;
-      if (checkpoint.header.particles != model_->particles().size())
-        throw core::InputError(what + ": a checkpoint of this specimen, but it holds " +
-                               std::to_string(checkpoint.header.particles) + " particles where this one has " +
-                               std::to_string(model_->particles().size()));
-      model_->restore_checkpoint_state(checkpoint.section("dem"), what);
-      model_->check_checkpoint_counts(checkpoint.header, what);
-      core::BinaryReader r(checkpoint.section("scene"), what);
+      core::BinaryReader r = restore_dem_state(checkpoint, *model_, s_.restart_entry, "this specimen");
       scene_state(r, *this);
       r.expect_end();
       report_time_step();

@@ -1,3 +1,4 @@
+#include <kolsky/dem/model.h>
 #include <kolsky/scenes/restart.h>
 
 #include <map>
@@ -55,6 +56,18 @@ namespace kolsky::scenes
       return "its parameter digest does not match its parameters";
     }
   } // namespace
+
+  core::BinaryReader restore_dem_state(const core::Checkpoint &checkpoint, dem::Model &model, const std::string &what,
+                                       const std::string &built)
+  {
+    if (checkpoint.header.particles != model.particles().size())
+      throw core::InputError(what + ": a checkpoint of " + built + ", but it holds " +
+                             std::to_string(checkpoint.header.particles) + " particles where this one has " +
+                             std::to_string(model.particles().size()));
+    model.restore_checkpoint_state(checkpoint.section("dem"), what);
+    model.check_checkpoint_counts(checkpoint.header, what);
+    return core::BinaryReader(checkpoint.section("scene"), what);
+  }
 
   std::string checkpoint_parameters(const core::ParameterSet &prm, const std::vector<std::string> &free_entries)
   {

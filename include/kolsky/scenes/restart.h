@@ -4,12 +4,18 @@
 // from: the scene's name and the run's parameters (core/checkpoint_file.h
 // holds the file, its header and its checksum).
 
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/checkpoint_file.h>
 #include <kolsky/core/parameters.h>
 
 #include <cstdint>
 #include <string>
 #include <vector>
+
+namespace kolsky::dem
+{
+  class Model;
+}
 
 namespace kolsky::scenes
 {
@@ -19,6 +25,13 @@ namespace kolsky::scenes
   /// scene's `free_entries` ("Sub/Entry": its checkpoint and restart entries,
   /// its end time), which a restart may change.
   std::string checkpoint_parameters(const core::ParameterSet &prm, const std::vector<std::string> &free_entries);
+
+  /// Restores the DEM state of `checkpoint` into `model`, whose particles the
+  /// scene has built again (core::InputError, led by `what`, when their
+  /// number or the contacts' differ: `built` names them, "this lattice"),
+  /// and returns the reader of the scene's own section.
+  core::BinaryReader restore_dem_state(const core::Checkpoint &checkpoint, dem::Model &model, const std::string &what,
+                                       const std::string &built);
 
   /// A scene's identity in its checkpoints, taken from its parameters at
   /// parse time.
