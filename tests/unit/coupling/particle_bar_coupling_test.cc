@@ -4,6 +4,8 @@
 #include <kolsky/core/input_error.h>
 #include <kolsky/coupling/particle_bar_coupling.h>
 
+#include "bonded_block.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,21 +31,8 @@ namespace
       b.far_end_dashpot = false;
       bar = std::make_unique<dem::ParticleBar>(b);
 
-      dem::ModelOptions options;
-      options.thickness = 0.015;
-      dem::ContactParameters contacts;
-      contacts.intergranular.linear_modulus = contacts.transgranular[0].linear_modulus = 20e9;
-      contacts.intergranular.bond_modulus = contacts.transgranular[0].bond_modulus = 20e9;
-      contacts.intergranular.tensile_mean = contacts.transgranular[0].tensile_mean = 1e12; // unbreakable
-      contacts.intergranular.cohesion_mean = contacts.transgranular[0].cohesion_mean = 1e12;
-      model = std::make_unique<dem::Model>(options, contacts);
-      const double r = 0.5e-3;
-      for (int i = 0; i < 8; ++i)
-        for (int j = 0; j < 8; ++j)
-          model->add_particle(-r - 1e-6 - 2 * r * i, (j - 3.5) * 2 * r + 0.1e-3, r, 2700.0);
-      model->bond_touching_pairs(1e-9, 1);
-      for (std::size_t p = 0; p < model->particles().size(); ++p)
-        model->particles().vx[p] = v0;
+      // off the bar's rows by 0.1 mm, so that contacts are oblique
+      model = test_specimens::bonded_block(v0, 0.1e-3);
     }
 
     double dem_momentum() const
