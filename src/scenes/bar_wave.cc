@@ -164,6 +164,7 @@ namespace kolsky::scenes
       }
 
       void run(RunContext &context) override;
+      void check_before_run(RunContext &context) override;
       std::vector<std::string> series_names() const override
       {
         std::vector<std::string> names{"energy"};
@@ -470,6 +471,14 @@ namespace kolsky::scenes
       run.report_bar();
       run.compare_gauges_with_theory();
       run.report_energy();
+    }
+
+    /// The bar and its step, as the run makes them.
+    void BarWaveScene::check_before_run(RunContext &context)
+    {
+      BarWaveRun run(*this, context);
+      run.build();
+      run.choose_time_step();
     }
 
     void BarWaveRun::build()

@@ -105,6 +105,7 @@ namespace kolsky::scenes
       void declare_parameters(core::ParameterSet &prm) const override;
       void parse_parameters(const core::ParameterSet &prm) override;
       void run(RunContext &ctx) override;
+      void check_before_run(RunContext &ctx) override;
       std::vector<std::string> series_names() const override
       {
         return {test_ == PlatenTest::uniaxial ? "uniaxial_compression" : "brazilian"};
@@ -277,6 +278,16 @@ namespace kolsky::scenes
       CrackReport cracks_;
       analysis::DiscElasticity fit_;
     };
+
+    /// The specimen, its platens and its step, as the run makes them.
+    void PlatenTestScene::check_before_run(RunContext &ctx)
+    {
+      PlatenTestRun run(test_, s_, ctx);
+      run.build_specimen();
+      run.place_platens_and_gauges();
+      if (!s_.restart_checkpoint)
+        run.choose_time_step();
+    }
 
     void PlatenTestScene::run(RunContext &ctx)
     {

@@ -174,6 +174,7 @@ namespace kolsky::scenes
       }
 
       void run(RunContext &ctx) override;
+      void check_before_run(RunContext &ctx) override;
       std::vector<std::string> series_names() const override { return {"dem_energy", "dem_loading"}; }
 
     private:
@@ -249,6 +250,18 @@ namespace kolsky::scenes
       bool stopped_ = false;
       std::string stop_reason_ = "end time";
     };
+
+    /// The lattice, its loading and its step, as the run makes them (a
+    /// restart takes its step from the checkpoint, checked at parse time).
+    void DemLatticeScene::check_before_run(RunContext &ctx)
+    {
+      LatticeRun run(*this, ctx);
+      run.build();
+      run.apply_loading();
+      run.measure_geometry();
+      if (!restart_checkpoint_)
+        run.choose_time_step();
+    }
 
     void DemLatticeScene::run(RunContext &ctx)
     {

@@ -466,6 +466,36 @@ namespace kolsky::scenes
                   << (settings.output_folder / "summary.json").string() << std::endl;
       return outcome.code;
     }
+    /// The scene's checks that need its components built (Scene::check_before_run),
+    /// with its files in a scratch folder that is removed afterwards; false
+    /// after printing the error.
+    bool check_before_run(Prepared &prepared)
+    {
+      const FrameSettings &settings = prepared.settings;
+      namespace fs = std::filesystem;
+      const fs::path scratch = fs::temp_directory_path() / ("kolsky-validate-" + std::to_string(::getpid()));
+      bool ok = true;
+      omp_set_num_threads(int(settings.threads));
+      dealii::MultithreadInfo::set_thread_limit(settings.threads);
+      try
+        {
+          fs::create_directories(scratch);
+          io::Summary summary;
+          {
+            io::ResultsFile results((scratch / "run.h5").string(), settings.flush_interval);
+            RunContext context{results, summary, scratch, settings.threads, ProgressMode::quiet};
+            prepared.scene->check_before_run(context);
+          }
+        }
+      catch (const core::InputError &e)
+        {
+          std::cerr << "kolsky: error: " << e.what() << std::endl;
+          ok = false;
+        }
+      std::error_code ec;
+      fs::remove_all(scratch, ec);
+      return ok;
+    }
   } // namespace
 
   int run_parameter_file(const Invocation &invocation)
@@ -477,6 +507,8 @@ namespace kolsky::scenes
     const FrameSettings &settings = prepared->settings;
     if (invocation.validate_only)
       {
+        if (!check_before_run(*prepared))
+          return core::exit_input_error;
         std::cout << prepared->file.name() << ": valid parameters for scene '" << settings.scene << "' ("
                   << prepared->file.statements().size() << " entries set)" << std::endl;
         return core::exit_ok;

@@ -80,6 +80,7 @@ namespace kolsky::scenes
       void declare_parameters(core::ParameterSet &prm) const override;
       void parse_parameters(const core::ParameterSet &prm) override;
       void run(RunContext &ctx) override;
+      void check_before_run(RunContext &ctx) override;
       std::vector<std::string> series_names() const override
       {
         if (s_.source.source == "none")
@@ -287,6 +288,17 @@ namespace kolsky::scenes
       analysis::ThreeWaveResult waves_;
       double interface_peak_ = std::nan(""), interface_peak_time_ = std::nan("");
     };
+
+    /// The specimen, the bars and the coupled step, as the run makes them.
+    void ShpbScene::check_before_run(RunContext &ctx)
+    {
+      ShpbRun run(s_, ctx);
+      run.build_specimen();
+      run.build_bars();
+      run.place_faces();
+      run.plan_times();
+      run.couple();
+    }
 
     void ShpbScene::run(RunContext &ctx)
     {

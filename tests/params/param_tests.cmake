@@ -59,3 +59,7 @@ kolsky_scene_test(PREFIX params NAME byte_order_mark SCENE dem_lattice)
 kolsky_scene_test(PREFIX params NAME pulse_table_extra_field SCENE bar_wave PRM ${good_bar_wave})
 kolsky_scene_test(PREFIX params NAME shpb_time_step_names_its_entry SCENE shpb
                   PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_elastic_disc.prm)
+kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_shpb_step SCENE shpb PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_splitting.prm)
+kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_bar_step SCENE bar_wave PRM ${CMAKE_SOURCE_DIR}/tests/scenes/bar_wave_fem1d.prm)
+kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_dem_step SCENE dem_lattice PRM ${CMAKE_SOURCE_DIR}/tests/scenes/dem_lattice_tension.prm)
+kolsky_scene_test(PREFIX params NAME validate_refuses_platens_that_cross_in_one_step SCENE dem_lattice PRM ${good_lattice})

@@ -49,6 +49,12 @@ namespace kolsky::scenes
     /// Runs the scene. Time series go to context.results, scalar results to
     /// context.summary (keys with units). May throw core::RunAborted.
     virtual void run(RunContext &context) = 0;
+    /// Builds what the run builds before its first step and makes the checks
+    /// that need it (the stable steps, the travel of driven walls), without
+    /// simulating; core::InputError as the run would raise it. `--validate`
+    /// calls it with a context whose files go to a scratch folder, so that a
+    /// file it passes does not fail at start-up. The default builds nothing.
+    virtual void check_before_run(RunContext &context) { (void)context; }
     /// The time series run() writes with the parsed parameters, by name:
     /// `Output/CSV series` is checked against them before the run, and the
     /// frame checks that a completed run wrote these and no others.
