@@ -99,9 +99,9 @@ namespace kolsky::analysis
     double uniform_interval(const GaugeRecord &record)
     {
       const std::size_t n = record.time.size();
-      if (n < 8 || record.incident.size() != n || record.transmitted.size() != n)
+      if (n < minimum_record_samples || record.incident.size() != n || record.transmitted.size() != n)
         throw std::invalid_argument("the gauge record needs time, incident and transmitted columns of equal length "
-                                    "(at least 8 samples)");
+                                    "(at least " + std::to_string(minimum_record_samples) + " samples)");
       const double dt = (record.time.back() - record.time.front()) / double(n - 1);
       for (std::size_t i = 1; i < n; ++i)
         if (std::abs(record.time[i] - record.time[i - 1] - dt) > 1e-3 * dt)

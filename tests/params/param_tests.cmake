@@ -63,3 +63,4 @@ kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_shpb_step SCEN
 kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_bar_step SCENE bar_wave PRM ${CMAKE_SOURCE_DIR}/tests/scenes/bar_wave_fem1d.prm)
 kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_dem_step SCENE dem_lattice PRM ${CMAKE_SOURCE_DIR}/tests/scenes/dem_lattice_tension.prm)
 kolsky_scene_test(PREFIX params NAME validate_refuses_platens_that_cross_in_one_step SCENE dem_lattice PRM ${good_lattice})
+kolsky_scene_test(PREFIX params NAME record_too_short SCENE analyze_shpb PRM ${good_record})

@@ -89,6 +89,9 @@ namespace kolsky::analysis
     bool waves_overlap = false;
   };
 
+  /// The fewest samples a record may hold.
+  constexpr std::size_t minimum_record_samples = 8;
+
   /// Throws std::invalid_argument with a sentence when the record cannot be
   /// analysed (sizes differ, non-uniform sampling, no pulse found).
   ThreeWaveResult analyse_three_waves(const GaugeRecord &record, const ThreeWaveSetup &setup);
