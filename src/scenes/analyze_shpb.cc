@@ -88,14 +88,14 @@ namespace kolsky::scenes
             for (const std::string &column : prm.get_list("Specimen gauge columns"))
               specimen_gauges_.push_back(table_.column_index(column, file_));
           const auto &t = table_.columns[time_];
-          if (t.size() < analysis::minimum_record_samples)
-            throw core::InputError(file_ + ": the record holds " + std::to_string(t.size()) +
-                                   " samples: the three-wave analysis needs at least " +
-                                   std::to_string(analysis::minimum_record_samples));
           for (std::size_t i = 1; i < t.size(); ++i)
             if (!(t[i] > t[i - 1]))
               throw core::InputError(file_ + ":" + std::to_string(table_.line_of_row[i]) +
                                      ": time does not increase: expected times in increasing order");
+          if (t.size() < analysis::minimum_record_samples)
+            throw core::InputError(file_ + ": the record holds " + std::to_string(t.size()) +
+                                   " samples: the three-wave analysis needs at least " +
+                                   std::to_string(analysis::minimum_record_samples));
         }
         {
           auto specimen = prm.subsection("Specimen");
