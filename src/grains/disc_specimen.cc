@@ -32,16 +32,18 @@ namespace kolsky::grains
 
   void SpecimenSource::parse(const core::ParameterSet &prm, SpecimenRecipe &recipe)
   {
+    std::string flattening_setting;
     {
       auto s = prm.subsection("Specimen source");
       source = prm.get("Source");
       if (source == "file")
         file = prm.get_input_file("File");
       flattening_deg = prm.get_double("Flattening angle");
+      flattening_setting = prm.setting("Flattening angle");
     }
     recipe.parse(prm);
     if (flattening_deg > 0 && source == "build")
-      recipe.flatten(flattening_deg);
+      recipe.flatten(flattening_deg, flattening_setting);
   }
 
   DiscSpecimen make_disc_specimen(const SpecimenContext &ctx, const SpecimenSource &source,

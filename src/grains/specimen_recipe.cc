@@ -540,16 +540,16 @@ namespace kolsky::grains
   SpecimenRecipe::~SpecimenRecipe() = default;
   void SpecimenRecipe::declare(core::ParameterSet &prm) { Impl::declare(prm); }
   void SpecimenRecipe::parse(const core::ParameterSet &prm) { impl_->parse(prm); }
-  void SpecimenRecipe::flatten(double loading_angle_deg)
+  void SpecimenRecipe::flatten(double loading_angle_deg, const std::string &setting)
   {
     auto &shape = impl_->pack_.shape;
     if (shape.kind != SpecimenShape::Kind::disc)
-      throw InputError("Specimen source/Flattening angle: a flattened Brazilian disc is cut from a disc; set "
-                       "Specimen/Shape = disc or Flattening angle = 0");
+      throw InputError(setting + ": a flattened Brazilian disc is cut from a disc; set Specimen/Shape = disc or "
+                                 "Flattening angle = 0");
     shape = SpecimenShape::flattened(shape.radius, loading_angle_deg);
     if (!shape.holds(impl_->pack_.front_origin, 4 * impl_->pack_.radii.r_max))
-      throw InputError("Specimen/Front origin: " + impl_->front_origin_expectation() +
-                       ", here of the flattened disc (Specimen source/Flattening angle)");
+      throw InputError("Specimen/Front origin: " + impl_->front_origin_expectation() + ", here of the flattened disc (" +
+                       setting + ")");
   }
   SpecimenData SpecimenRecipe::build(const SpecimenContext &ctx) const { return impl_->build(ctx); }
   const dem::ContactParameters &SpecimenRecipe::contact_parameters() const { return impl_->params_; }

@@ -64,3 +64,4 @@ kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_bar_step SCENE
 kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_dem_step SCENE dem_lattice PRM ${CMAKE_SOURCE_DIR}/tests/scenes/dem_lattice_tension.prm)
 kolsky_scene_test(PREFIX params NAME validate_refuses_platens_that_cross_in_one_step SCENE dem_lattice PRM ${good_lattice})
 kolsky_scene_test(PREFIX params NAME record_too_short SCENE analyze_shpb PRM ${good_record})
+kolsky_scene_test(PREFIX params NAME flattening_a_rectangle SCENE shpb PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_flattened.prm)

@@ -37,9 +37,10 @@ namespace kolsky::grains
     void parse(const core::ParameterSet &prm);
     /// Packs the disc of subsection Specimen into its flattened outline of
     /// loading angle 2 alpha (degrees), with the rim row along the flats, so
-    /// each flat is as smooth as a wall row can be. Throws core::InputError
-    /// when the Specimen shape is not a disc.
-    void flatten(double loading_angle_deg);
+    /// each flat is as smooth as a wall row can be. Throws core::InputError,
+    /// led by `setting` (the angle's "FILE:LINE: Sub/Entry = 'value'"), when
+    /// the Specimen shape is not a disc.
+    void flatten(double loading_angle_deg, const std::string &setting);
     /// Builds the specimen; packing, grain and bond statistics go to the
     /// summary, image maps (if the grains come from an image) to the output
     /// folder.
