@@ -1,10 +1,22 @@
 #include <kolsky/scenes/bar_choice.h>
 
+#include <sstream>
+
 namespace kolsky::scenes
 {
   namespace
   {
     using dealii::Patterns::Double;
+
+#if KOLSKY_HAVE_PARTICLE_BARS
+    // A default as the parameter file writes it.
+    std::string number(double v)
+    {
+      std::ostringstream out;
+      out << v;
+      return out.str();
+    }
+#endif
   } // namespace
 
   void BarChoice::declare(core::ParameterSet &prm, const std::string &subsection, const fem::BarSettings &defaults,
@@ -21,16 +33,16 @@ namespace kolsky::scenes
     fem::BarInput::declare(prm, subsection, defaults, with_particles);
     auto s = prm.subsection(subsection);
     const dem::ParticleBarSettings d;
-    prm.declare("Particle radius", "1e-4", Double(0),
+    prm.declare("Particle radius", number(d.radius), Double(0),
                 "particles: disk radius, m (the paper's 0.1 mm); one that does not fill the diameter a whole "
                 "number of times is rounded to the nearest that does, and the summary says so.");
-    prm.declare("Particle density", "9931", Double(0),
+    prm.declare("Particle density", number(d.density), Double(0),
                 "particles: disk density, kg/m^3 (square packing fills pi/4 of the strip: 9931 gives 7800).");
-    prm.declare("Contact modulus", "210e9", Double(0),
+    prm.declare("Contact modulus", number(d.contact_modulus), Double(0),
                 "particles: E_c of the contacts (compression only, frictionless), Pa.");
-    prm.declare("Bond modulus", "210e9", Double(0), "particles: Ebar_c of the unbreakable bonds, Pa.");
-    prm.declare("Bond stiffness ratio", "2.5", Double(0), "particles: kbar_n / kbar_s of the bonds.");
-    prm.declare("Gauge radius", "2.5e-3", Double(0),
+    prm.declare("Bond modulus", number(d.bond_modulus), Double(0), "particles: Ebar_c of the unbreakable bonds, Pa.");
+    prm.declare("Bond stiffness ratio", number(d.bond_stiffness_ratio), Double(0), "particles: kbar_n / kbar_s of the bonds.");
+    prm.declare("Gauge radius", number(BarChoice().gauge_radius), Double(0),
                 "particles: radius of the measurement circles that are the bar's gauges, m.");
 #endif
   }

@@ -220,6 +220,8 @@ namespace kolsky::scenes
       virtual double wave_speed(bool compression) const = 0;
       virtual double modulus(bool compression) const = 0;
       virtual std::string theory_name() const = 0;
+      /// Whether the model's theory differs from rod theory.
+      virtual bool dispersive() const = 0;
       /// A strain history at x = 0 carried a distance down the bar by the
       /// dispersion of the bar's model; the first `before_reflection` of it
       /// at the speeds of this wave (compressive or not), the rest after a
@@ -231,14 +233,11 @@ namespace kolsky::scenes
     class FeWaveBar : public WaveBar
     {
     public:
-      FeWaveBar(const fem::BarSettings &settings, const BarWaveScene &scene, bool striker,
-                std::shared_ptr<const fem::Pulse> pulse, double striker_length, double striker_velocity,
-                double contact_stiffness)
+      FeWaveBar(const fem::BarSettings &settings, bool striker, std::shared_ptr<const fem::Pulse> pulse,
+                double striker_length, double striker_velocity, double contact_stiffness)
         : bar_(std::make_unique<fem::Bar>(settings))
         , striker_velocity_(striker_velocity)
-        , striker_length_(striker_length)
       {
-        (void)scene;
         if (striker)
           {
             fem::BarSettings ss = settings;
@@ -329,13 +328,13 @@ namespace kolsky::scenes
       {
         return fem::propagate(source, dts, distance, *curve_);
       }
-      bool dispersive() const { return curve_->relation() != fem::DispersionRelation::none; }
+      bool dispersive() const override { return curve_->relation() != fem::DispersionRelation::none; }
 
     private:
       std::unique_ptr<fem::Bar> bar_, striker_bar_;
       std::unique_ptr<fem::StrikerImpact> impact_;
       std::unique_ptr<fem::DispersionCurve> curve_;
-      double striker_velocity_ = 0, striker_length_ = 0;
+      double striker_velocity_ = 0;
     };
 
 #if KOLSKY_HAVE_PARTICLE_BARS
@@ -398,6 +397,8 @@ namespace kolsky::scenes
         return bar_.lattice().youngs_modulus(compression, bar_.settings().thickness);
       }
       std::string theory_name() const override { return "square lattice chain"; }
+      bool dispersive() const override { return true; }
+      const std::string &layout_note() const { return bar_.layout().note; }
       std::vector<double> model_theory(const std::vector<double> &source, double dts, double distance,
                                        double before_reflection, bool compression) const override
       {
@@ -489,14 +490,14 @@ namespace kolsky::scenes
         {
           dem::ParticleBarSettings p = s_.choice_.particle;
           p.threads = ctx_.threads;
-          bar_ = std::make_unique<ParticleWaveBar>(p, s_.choice_.gauge_radius, s_.pulse_);
-          const std::string note = dem::particle_bar_layout(p).note;
-          if (!note.empty())
-            std::cerr << "kolsky: note: " << note << std::endl;
+          auto particles = std::make_unique<ParticleWaveBar>(p, s_.choice_.gauge_radius, s_.pulse_);
+          if (!particles->layout_note().empty())
+            std::cerr << "kolsky: note: " << particles->layout_note() << std::endl;
+          bar_ = std::move(particles);
         }
       else
 #endif
-        bar_ = std::make_unique<FeWaveBar>(s_.bar_, s_, striker_, s_.pulse_, s_.striker_length_, s_.striker_velocity_,
+        bar_ = std::make_unique<FeWaveBar>(s_.bar_, striker_, s_.pulse_, s_.striker_length_, s_.striker_velocity_,
                                            s_.contact_stiffness_);
       for (std::size_t g = 0; g < s_.gauge_names_.size(); ++g)
         bar_->add_gauge(s_.gauge_names_[g], s_.gauge_x_[g], s_.gauge_lateral_[g]);
@@ -620,8 +621,7 @@ namespace kolsky::scenes
           source[i] = -s_.pulse_->value(times_[i]) / E_in; // strain at x = 0
           source_back[i] = -s_.pulse_->value(times_[i]) / E_back;
         }
-      const auto *fe = dynamic_cast<const FeWaveBar *>(bar_.get());
-      const bool dispersive = fe == nullptr || fe->dispersive();
+      const bool dispersive = bar_->dispersive();
 
       io::Summary &S = ctx_.summary;
       S.set("theory.model", bar_->theory_name());
