@@ -112,7 +112,50 @@ namespace kolsky::dem
       throw core::InputError("particle bar '" + name() + "': time step " + message_number(dt) +
                              " s is above its stable step " + message_number(stable_time_step()) +
                              " s (safety " + message_number(settings_.safety_factor) + " x 2/omega_max of the lattice)");
+    retime(dt);
+  }
+
+  void ParticleBar::set_time_step_unchecked(double dt)
+  {
+    retime(dt);
+  }
+
+  void ParticleBar::retime(double dt)
+  {
+    const double old = dt_;
     dt_ = dt;
+    if (!started_ || dt == old)
+      return;
+    // The half-step velocities hold v(n) + old/2 a(n): the next step's drift
+    // needs v(n) + dt/2 a(n), as velocity Verlet with a step that changes.
+    // End columns keep v(n) itself (with their dashpots and external forces
+    // in a(n)); the others take a(n) from their lattice forces.
+    const unsigned nx = layout_.columns, ny = layout_.rows;
+    const double m = lattice_.mass, I = lattice_.inertia(), dh = 0.5 * (dt - old), scale = dt / old;
+    for (unsigned c = 0; c < nx; ++c)
+      {
+        if (skip_quiet_ && c >= reach_[0] && c < nx - reach_[1])
+          continue;
+        const bool end_column = c == 0 || c + 1 == nx;
+        for (unsigned j = 0; j < ny; ++j)
+          {
+            const std::size_t i = index(c, j);
+            const Force f = lattice_force(c, j);
+            if (end_column)
+              {
+                const EndColumn &e = end_[c == 0 ? 0 : 1];
+                vx_[i] = e.vx[j] + scale * (vx_[i] - e.vx[j]);
+                vy_[i] = e.vy[j] + scale * (vy_[i] - e.vy[j]);
+                om_[i] += dh * (f.m + e.last_m[j]) / I;
+              }
+            else
+              {
+                vx_[i] += dh * f.fx / m;
+                vy_[i] += dh * f.fy / m;
+                om_[i] += dh * f.m / I;
+              }
+          }
+      }
   }
 
   void ParticleBar::set_pulse(std::function<double(double, double)> mean_stress, double end_time)
@@ -200,6 +243,7 @@ namespace kolsky::dem
   void ParticleBar::initialize(double t)
   {
     time_ = t;
+    started_ = true;
     const double m = lattice_.mass, I = lattice_.inertia(), h = 0.5 * dt_;
     const unsigned nx = layout_.columns, ny = layout_.rows;
     const double pulse = pulse_force(t);

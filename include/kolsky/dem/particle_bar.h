@@ -114,9 +114,13 @@ namespace kolsky::dem
     double critical_time_step() const { return critical_dt_; } ///< 2 / SquareLattice::largest_frequency(), s
     double stable_time_step() const { return settings_.safety_factor * critical_time_step(); }
     /// core::InputError naming the bar and both numbers above stable_time_step().
+    /// After initialize(), a new step takes effect from the next step on as
+    /// in velocity Verlet (the half-step velocities are re-centred on it), so
+    /// that a run can change its step between phases.
     void set_time_step(double dt);
-    /// Sets dt without the check: only for studies of the scheme at and beyond its limit.
-    void set_time_step_unchecked(double dt) { dt_ = dt; }
+    /// Sets dt without the check: for a coupling that has checked the common
+    /// step itself, and for studies of the scheme at and beyond its limit.
+    void set_time_step_unchecked(double dt);
     double time_step() const { return dt_; }
     void set_threads(unsigned threads) { settings_.threads = threads == 0 ? 1 : threads; }
 
@@ -201,6 +205,7 @@ namespace kolsky::dem
     bool is_dashpot(unsigned end, double t) const;
     double pulse_force(double t) const; // per disk of column 0, +x
     std::array<double, 2> dashpot_coefficients(unsigned end, unsigned row) const;
+    void retime(double dt);
     void drift_column(std::size_t c);
     template <bool Add>
     void horizontal_pairs(std::size_t c, double *fx, double *fy, double *fm, double *cx, double *cy, double *cm) const;
@@ -221,6 +226,7 @@ namespace kolsky::dem
     std::function<double(double, double)> pulse_;
     double pulse_end_ = 0;
     double dt_ = 0, time_ = 0;
+    bool started_ = false; // initialize() has run
     std::uint64_t steps_ = 0;
     // columns from each end that may hold motion; the rest are exactly zero
     std::size_t reach_[2] = {0, 0};

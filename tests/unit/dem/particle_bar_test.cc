@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <random>
 
 using namespace kolsky::dem;
@@ -283,4 +284,68 @@ TEST(ParticleBar, SkippingQuietColumnsAndThreadsChangeNoBit)
   EXPECT_EQ(run(true, 1), reference);
   EXPECT_EQ(run(true, 2), reference);
   EXPECT_EQ(run(false, 2), reference);
+}
+
+TEST(ParticleBar, AChangeOfStepKeepsTheBalanceAndTheOrder)
+{
+  // A run that drops to a third of its step while the pulse is on and the
+  // wave in flight, and returns to it later, as the shpb scene does around
+  // its coupled phase. Its gauge record lies closer to the record of the
+  // small step held throughout than the large step's does (by 0.54 of the
+  // large step's distance; a change that did not re-centre the half-step
+  // velocities gives 0.97). The balance holds to what a change of step
+  // moves leapfrog's kinetic energy, m v(n)^2/2 less m (dt a)^2/8: a fraction
+  // up to (omega dt)^2/8 of the energy in each mode, so that the little
+  // energy in modes near omega_max gives about 1e-5 here, against 4e-9 with
+  // one step.
+  ParticleBarSettings s = small_bar();
+  s.length = 0.5;
+  s.contact_modulus = 0.0; // linear, so that the scheme's error is of second order
+  struct Record
+  {
+    std::vector<double> stress;
+    double worst_balance = 0, input = 0;
+  };
+  const double dt = ParticleBar(s).stable_time_step();
+  // ticks of dt/3; a sample every 75 ticks; `fine(tick)` says which step to take
+  auto run = [&](const std::function<bool(long)> &fine) {
+    ParticleBar bar(s);
+    bar.set_pulse(half_sine(100e6, 20e-6), 20e-6);
+    const unsigned g = bar.add_gauge("g", 0.2, 0.0, 1.5e-3);
+    bar.set_time_step(fine(0) ? dt / 3 : dt);
+    bar.initialize(0.0);
+    Record r;
+    for (long tick = 0; tick < 75 * 120;)
+      {
+        const bool f = fine(tick);
+        bar.set_time_step(f ? dt / 3 : dt);
+        bar.step();
+        tick += f ? 1 : 3;
+        if (tick % 75 == 0)
+          {
+            r.stress.push_back(bar.gauge_stress(g));
+            const ParticleBarEnergy e = bar.energy();
+            r.input = std::max(r.input, e.external_work);
+            r.worst_balance =
+              std::max(r.worst_balance, std::abs(e.total() + e.dashpot_absorbed - e.external_work));
+          }
+      }
+    return r;
+  };
+  const Record coarse = run([](long) { return false; });
+  const Record smooth = run([](long) { return true; });
+  const Record switched = run([](long tick) { return tick >= 75 * 20 && tick < 75 * 70; });
+  auto distance = [](const Record &a, const Record &b) {
+    double d = 0, n = 0;
+    for (std::size_t i = 0; i < a.stress.size(); ++i)
+      d += std::pow(a.stress[i] - b.stress[i], 2), n += b.stress[i] * b.stress[i];
+    return std::sqrt(d / n);
+  };
+  EXPECT_GT(distance(coarse, smooth), 0.0);
+  EXPECT_LT(distance(switched, smooth), 0.75 * distance(coarse, smooth));
+  std::cout << "relative L2 to the small step: large " << distance(coarse, smooth) << ", switched "
+            << distance(switched, smooth) << "; balance " << coarse.worst_balance / coarse.input << " (one step), "
+            << switched.worst_balance / switched.input << " (switched)" << std::endl;
+  EXPECT_LT(coarse.worst_balance / coarse.input, 1e-6);
+  EXPECT_LT(switched.worst_balance / switched.input, 5e-5);
 }
