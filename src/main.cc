@@ -12,12 +12,15 @@
 #  include <kolsky/fem/benchmark.h>
 #endif
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace
 {
@@ -46,6 +49,21 @@ namespace
         << "exit codes: 0 done, 2 bad input, 3 run stopped early (results kept), 4 internal error\n"
         << "scenes:\n";
     kolsky::scenes::print_scene_list(out);
+  }
+
+  /// OpenMP's threads wait for work by spinning unless told otherwise, and
+  /// its runtime reads how when it loads, before main. Beside another busy
+  /// process a thread that spins holds a core that the thread it waits for
+  /// needs: a coupled particle-bar run on 2 threads took 167 s beside one
+  /// other job against 6.4 s with waiting threads asleep. So kolsky runs
+  /// with OMP_WAIT_POLICY=passive unless the environment sets a policy: it
+  /// sets it and starts itself again (same process, same arguments).
+  void wait_passively_unless_told(char **argv)
+  {
+    if (std::getenv("OMP_WAIT_POLICY") != nullptr)
+      return;
+    ::setenv("OMP_WAIT_POLICY", "passive", 1);
+    ::execv("/proc/self/exe", argv); // returns only when it failed: run on as we are
   }
 
   int usage_error(const std::string &message)
@@ -205,6 +223,7 @@ namespace
 
 int main(int argc, char **argv)
 {
+  wait_passively_unless_told(argv);
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty())
     {

@@ -20,6 +20,14 @@ namespace kolsky::analysis
     return density * wave_speed() * area;
   }
 
+  double BarProperties::force(double strain_1, double strain_2) const
+  {
+    if (!bimodular())
+      return -youngs_modulus * area * (strain_1 + strain_2);
+    auto one = [this](double e) { return -(e > 0.0 ? tensile_youngs_modulus : youngs_modulus) * area * e; };
+    return one(strain_1) + one(strain_2);
+  }
+
   double bridge_voltage_to_strain(double volts, double gauge_factor, double excitation_volts, double gain,
                                   unsigned active_arms)
   {
@@ -164,15 +172,16 @@ namespace kolsky::analysis
       if (end <= 0)
         throw std::invalid_argument("the record ends before the reflected and transmitted waves are complete: "
                                     "record longer, or check the gauge distances");
-      const double ea = setup.incident_bar.youngs_modulus * setup.incident_bar.area;
-      const double eb = setup.transmitted_bar.youngs_modulus * setup.transmitted_bar.area;
+      // Each wave is alone at its gauge, so that its strain's sign gives its
+      // modulus in a bimodular bar.
       const double specimen = M_PI * setup.specimen_diameter * setup.specimen_thickness;
       for (double tau = 0; tau <= end; tau += dt)
         {
           const double in = tau < separation ? sample(record.incident, t0, dt, t_front + tau) : 0.0;
           const double re = sample(record.incident, t0, dt, t_front + separation + tau);
           const double tr = sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau);
-          const double p1 = -ea * (in + re), p2 = -eb * tr;
+          const double p1 = setup.incident_bar.force(in, re);
+          const double p2 = setup.transmitted_bar.force(tr);
           r.time.push_back(tau);
           r.incident.push_back(in);
           r.reflected.push_back(re);
@@ -210,6 +219,9 @@ namespace kolsky::analysis
       r.stress_rate_secant = r.time_of_peak > 0 ? *peak / r.time_of_peak : std::nan("");
       r.strain_rate = r.stress_rate_fit / setup.static_modulus;
       r.strain_rate_secant = r.stress_rate_secant / setup.static_modulus;
+      const auto one_wave = std::max_element(r.force_transmitted_face.begin(), r.force_transmitted_face.end());
+      r.one_wave_strength = 2 * *one_wave / (M_PI * setup.specimen_diameter * setup.specimen_thickness);
+      r.one_wave_time_of_peak = r.time[std::size_t(one_wave - r.force_transmitted_face.begin())];
       // A maximum in the last 2 % of the record is where the record stops, not
       // where the specimen failed: the strength is then only a lower bound.
       if (ip + 1 >= r.time.size() || r.time[ip] >= 0.98 * r.time.back())
@@ -251,6 +263,14 @@ namespace kolsky::analysis
     shift_waves_to_the_faces(record, setup, dt, front, r);
     const std::size_t ip = measure_peak_and_rates(setup, r);
     find_equilibrium_windows(setup, ip, r);
+    if (setup.incident_bar.bimodular())
+      {
+        const std::string bimodular =
+          "the incident bar is stiffer in compression than in tension: its tensile reflected wave is slowed and "
+          "reshaped where it leaves the compressed incident wave, so that P1 and the stress made from it are "
+          "approximate; the one-wave stress (transmitted bar) does not use it";
+        r.warning = r.warning.empty() ? bimodular : r.warning + "; " + bimodular;
+      }
     return r;
   }
 

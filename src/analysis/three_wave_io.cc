@@ -122,6 +122,8 @@ namespace kolsky::analysis
     summary.set("three_wave.longest_equilibrium_window_s", std::vector<double>{r.eta_longest_start, r.eta_longest_end});
     summary.set("three_wave.longest_equilibrium_window_xi_s", std::vector<double>{r.xi_longest_start, r.xi_longest_end});
     summary.set("three_wave.incident_front_at_gauge_A_s", r.gauge_a_front_time);
+    summary.set("three_wave.one_wave_peak_stress_Pa", r.one_wave_strength);
+    summary.set("three_wave.one_wave_time_of_peak_s", r.one_wave_time_of_peak);
     // How much of the incident pulse comes back and goes on: energy ratios
     // of the waves (sum of squared strain times impedance).
     double e_in = 0, e_re = 0, e_tr = 0, p_in = 0, p_re = 0, p_tr = 0;

@@ -37,6 +37,36 @@ namespace kolsky::coupling
         throw std::invalid_argument("ParticleBarSpecimenCoupling: link '" + l.name + "' has no bar or no such end");
   }
 
+  double ParticleBarSpecimenCoupling::touching_origin_x(const dem::Model &model, const dem::ParticleBar &bar,
+                                                        unsigned end, double axis_y)
+  {
+    const dem::Particles &P = model.particles();
+    const double rb = bar.radius(), side = end == 1 ? -1.0 : 1.0;
+    const double column_x = bar.site_x(end == 1 ? bar.columns() - 1 : 0);
+    // the bar's end column sits at X + column_x; each pair (p, j) closer
+    // than R + r_b across the axis allows X up to (end 1) or down to (end 0)
+    // x_p + side sqrt((R + r_b)^2 - dy^2) - column_x
+    double best = end == 1 ? INFINITY : -INFINITY;
+    for (std::size_t p = 0; p < P.size(); ++p)
+      {
+        const double R = P.radius[p], reach = R + rb;
+        const double row = (P.y[p] - axis_y - bar.site_y(0)) / (2 * rb);
+        const long j0 = std::max(0L, long(std::floor(row - reach / (2 * rb))));
+        const long j1 = std::min(long(bar.rows()) - 1, long(std::ceil(row + reach / (2 * rb))));
+        for (long j = j0; j <= j1; ++j)
+          {
+            const double dy = P.y[p] - axis_y - bar.site_y(unsigned(j));
+            if (std::abs(dy) >= reach)
+              continue;
+            const double x = P.x[p] + side * std::sqrt(reach * reach - dy * dy) - column_x;
+            best = end == 1 ? std::min(best, x) : std::max(best, x);
+          }
+      }
+    if (!std::isfinite(best))
+      throw std::invalid_argument("ParticleBarSpecimenCoupling: no specimen particle lies across the bar's end");
+    return best;
+  }
+
   InterfaceEnergy ParticleBarSpecimenCoupling::interface_energy(std::size_t link) const
   {
     const LinkState &st = links_state_.at(link);

@@ -19,6 +19,24 @@ namespace kolsky::scenes
 #endif
   } // namespace
 
+  double BarChoice::length() const
+  {
+#if KOLSKY_HAVE_PARTICLE_BARS
+    if (particles)
+      return particle.length;
+#endif
+    return fe.length;
+  }
+
+  double BarChoice::diameter() const
+  {
+#if KOLSKY_HAVE_PARTICLE_BARS
+    if (particles)
+      return particle.width;
+#endif
+    return fe.diameter;
+  }
+
   void BarChoice::declare(core::ParameterSet &prm, const std::string &subsection, const fem::BarSettings &defaults,
                           const fem::BarInput::Options &options)
   {

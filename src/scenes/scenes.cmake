@@ -8,7 +8,7 @@ if(bar_wave IN_LIST KOLSKY_SCENES AND TARGET kolsky_dem)
 endif()
 kolsky_scene(NAME dem_lattice SOURCES dem_lattice.cc dem_guards.cc restart.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem)
 kolsky_scene(NAME specimen SOURCES specimen.cc MODULES dem grains)
-kolsky_scene(NAME shpb SOURCES shpb.cc disc_specimen.cc dem_guards.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem fem coupling grains analysis)
+kolsky_scene(NAME shpb SOURCES shpb.cc shpb_bars.cc bar_choice.cc disc_specimen.cc dem_guards.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem fem coupling grains analysis)
 kolsky_scene(NAME brazilian SOURCES brazilian.cc restart.cc disc_specimen.cc dem_guards.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem grains analysis)
 # The block's uniaxial compression shares the Brazilian scene's platens.
 kolsky_scene(NAME uniaxial_compression SOURCES brazilian.cc restart.cc disc_specimen.cc dem_guards.cc time_loop.cc progress.cc parameter_blocks.cc MODULES dem grains analysis)

@@ -8,6 +8,7 @@
 #include <kolsky/analysis/three_wave_io.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/coupling/bar_coupling.h>
+#include <kolsky/coupling/particle_bar_coupling.h>
 #include <kolsky/dem/measurement.h>
 #include <kolsky/fem/bar_input.h>
 #include <kolsky/fem/striker.h>
@@ -17,6 +18,7 @@
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
 #include <kolsky/scenes/shpb.h>
+#include <kolsky/scenes/shpb_bars.h>
 #include <kolsky/scenes/specimen.h>
 #include <kolsky/scenes/time_loop.h>
 
@@ -60,7 +62,7 @@ namespace kolsky::scenes
     /// What the parameter file sets.
     struct ShpbSettings
     {
-      fem::BarSettings incident, transmitted;
+      BarChoice incident, transmitted;
       fem::PulseInput pulse;
       grains::SpecimenSource source;
       grains::SpecimenRecipe recipe;
@@ -100,8 +102,8 @@ namespace kolsky::scenes
       fem::BarSettings transmitted = incident;
       transmitted.length = 0.75;
       const fem::BarInput::Options options{false, false, {}, {}};
-      fem::BarInput::declare(prm, "Incident bar", incident, options);
-      fem::BarInput::declare(prm, "Transmitted bar", transmitted, options);
+      BarChoice::declare(prm, "Incident bar", incident, options);
+      BarChoice::declare(prm, "Transmitted bar", transmitted, options);
       fem::PulseInput::declare(prm);
       grains::SpecimenSource::declare(prm, "build|file|none",
                               "the bars meet directly through a penalty contact (a calibration run).");
@@ -109,9 +111,11 @@ namespace kolsky::scenes
       {
         auto s = prm.subsection("Interface");
         prm.declare("Wall modulus", "210e9", Double(0),
-                    "E of the particle-face contacts: k_n = 2 t E (PFC rule with L = R).");
-        prm.declare("Wall stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-face contacts.");
-        prm.declare("Wall friction", "0.0", Double(0), "Friction coefficient between particles and bar faces.");
+                    "E of the contacts between the specimen's particles and the bars: k_n = 2 t E against an FE "
+                    "bar's face (PFC rule with L = R), k_n = A E / L of the two radii against a particle bar's "
+                    "end disks.");
+        prm.declare("Wall stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-bar contacts.");
+        prm.declare("Wall friction", "0.0", Double(0), "Friction coefficient between particles and bars.");
         prm.declare("Bar contact stiffness factor", "10", Double(1),
                     "Source = none: the penalty stiffness of the bar-to-bar contact as a multiple of E A / h (one "
                     "element of the incident bar). A spring k between bars of impedance Z reflects about "
@@ -161,10 +165,22 @@ namespace kolsky::scenes
     void ShpbScene::parse_parameters(const core::ParameterSet &prm)
     {
       const fem::BarInput::Options options{false, false, {}, {}};
-      s_.incident = fem::BarInput::parse(prm, "Incident bar", "incident", options);
-      s_.transmitted = fem::BarInput::parse(prm, "Transmitted bar", "transmitted", options);
+      s_.incident = BarChoice::parse(prm, "Incident bar", "incident", options);
+      s_.transmitted = BarChoice::parse(prm, "Transmitted bar", "transmitted", options);
+      if (s_.incident.particles != s_.transmitted.particles)
+        {
+          auto s = prm.subsection("Transmitted bar");
+          prm.fail("Model", std::string("a bar of the incident bar's kind (") +
+                              (s_.incident.particles ? "particles" : "an FE model") +
+                              "): the scene couples the specimen to two FE bars or to two particle bars");
+        }
       s_.pulse = fem::PulseInput::parse(prm);
       s_.source.parse(prm, s_.recipe);
+      if (s_.incident.particles && s_.source.source == "none")
+        {
+          auto s = prm.subsection("Specimen source");
+          prm.fail("Source", "build or file with particle bars (bars in direct contact, Source = none, are FE bars)");
+        }
       {
         auto s = prm.subsection("Interface");
         s_.wall_modulus = prm.get_positive("Wall modulus");
@@ -182,13 +198,13 @@ namespace kolsky::scenes
         auto s = prm.subsection("Gauges");
         GaugeSettings &g = s_.gauges;
         g.incident_position = prm.get_double("Incident gauge position");
-        prm.require(g.incident_position < s_.incident.length, "Incident gauge position",
+        prm.require(g.incident_position < s_.incident.length(), "Incident gauge position",
                     "expected a position inside the incident bar (shorter than its length)");
         g.transmitted_position = prm.get_double("Transmitted gauge position");
-        prm.require(g.transmitted_position < s_.transmitted.length, "Transmitted gauge position",
+        prm.require(g.transmitted_position < s_.transmitted.length(), "Transmitted gauge position",
                     "expected a position inside the transmitted bar (shorter than its length)");
         g.lateral = prm.get_double("Lateral position");
-        prm.require(g.lateral <= 0.5 * std::min(s_.incident.diameter, s_.transmitted.diameter), "Lateral position",
+        prm.require(g.lateral <= 0.5 * std::min(s_.incident.diameter(), s_.transmitted.diameter()), "Lateral position",
                     "expected a position inside the bars' cross-section (at most d/2)");
         s_.sample_interval = prm.get_positive("Sample interval");
         g.specimen.parse(prm);
@@ -243,9 +259,6 @@ namespace kolsky::scenes
       void record_dem(double t);
       void write_snapshots(unsigned index, double t);
       void write_particle_snapshot(double t, unsigned index) const;
-      /// The axial nodes of a bar, placed along the global x axis from `x0`
-      /// (its x = 0 end), with their axial displacement and velocity.
-      static void write_bar_snapshot(const std::string &path, fem::Bar &bar, double x0, double t);
       void report_interfaces();
       void report_specimen_gauges(const CrackReport &crack_report);
       void report_elasticity(const CrackReport &crack_report);
@@ -264,11 +277,12 @@ namespace kolsky::scenes
       dem::Model *model_ = nullptr;
       double thickness_ = 0, diameter_ = 0, flattening_ = 0;
       dem::Vec2 disc_centre_;
-      std::unique_ptr<fem::Bar> incident_, transmitted_;
+      std::unique_ptr<ShpbBar> incident_, transmitted_;
       unsigned gauge_a_ = 0, gauge_b_ = 0;
       std::size_t wall_in_ = 0, wall_out_ = 0;
+      double incident_origin_x_ = 0, transmitted_origin_x_ = 0; // global x of the bars' x = 0 ends
       std::vector<dem::StrainGauge> specimen_gauges_;
-      std::unique_ptr<coupling::BarSpecimenCoupling> coupled_;
+      std::unique_ptr<coupling::SpecimenCoupling> coupled_;
       std::unique_ptr<fem::StrikerImpact> direct_;
 
       // the times
@@ -335,28 +349,19 @@ namespace kolsky::scenes
 
     void ShpbRun::build_bars()
     {
-      fem::BarSettings &in = s_.incident, &out = s_.transmitted;
-      in.thickness = out.thickness = thickness_;
-      in.end_condition[0] = fem::EndCondition::free; // the pulse, then a dashpot
-      in.end_condition[1] = fem::EndCondition::free; // the specimen face
-      in.loaded_end_absorbs_after_pulse = true;
-      out.end_condition[0] = fem::EndCondition::free;
-      out.end_condition[1] = fem::EndCondition::dashpot;
-      incident_ = std::make_unique<fem::Bar>(in);
-      transmitted_ = std::make_unique<fem::Bar>(out);
-      incident_->set_pulse(0, s_.pulse.pulse);
+      incident_ = make_shpb_bar(s_.incident, true, s_.pulse.pulse, thickness_, ctx_.threads);
+      transmitted_ = make_shpb_bar(s_.transmitted, false, s_.pulse.pulse, thickness_, ctx_.threads);
       gauge_a_ = incident_->add_gauge("A", s_.gauges.incident_position, s_.gauges.lateral);
       gauge_b_ = transmitted_->add_gauge("B", s_.gauges.transmitted_position, s_.gauges.lateral);
       S.set("bars.cross_section", incident_->cross_section_description());
-      S.set("bars.incident.model", fem::to_string(in.model));
-      S.set("bars.incident.dofs", std::size_t(incident_->n_dofs()));
-      S.set("bars.transmitted.model", fem::to_string(out.model));
-      S.set("bars.transmitted.dofs", std::size_t(transmitted_->n_dofs()));
+      incident_->report(S, "bars.incident");
+      transmitted_->report(S, "bars.transmitted");
       S.set("pulse", s_.pulse.pulse->describe());
     }
 
-    /// The bar faces as DEM walls touching the outermost particles with no
-    /// overlap, the specimen gauges, and the model's start state.
+    /// FE bar faces as DEM walls touching the outermost particles with no
+    /// overlap (a particle bar's end disks touch them in the coupling), the
+    /// specimen gauges, and the model's start state.
     void ShpbRun::place_faces()
     {
       if (with_specimen_)
@@ -372,8 +377,13 @@ namespace kolsky::scenes
             w.name = name;
             return model_->add_wall(w);
           };
-          wall_in_ = face(disc_.x_min, s_.incident.diameter, "incident face");
-          wall_out_ = face(disc_.x_max, s_.transmitted.diameter, "transmitted face");
+          if (!s_.incident.particles)
+            {
+              wall_in_ = face(disc_.x_min, s_.incident.diameter(), "incident face");
+              wall_out_ = face(disc_.x_max, s_.transmitted.diameter(), "transmitted face");
+            }
+          incident_origin_x_ = disc_.x_min - incident_->length();
+          transmitted_origin_x_ = disc_.x_max;
           if (flattening_ > 0)
             report_face_rest();
           for (const double x : s_.gauges.specimen.positions)
@@ -429,13 +439,14 @@ namespace kolsky::scenes
     /// specimen and then the bars alone run.
     void ShpbRun::plan_times()
     {
-      const double c_in = incident_->c0();
-      t_arrival_ = s_.incident.length / c_in;
+      t_arrival_ = incident_->length() / incident_->wave_speed();
       t_wake_ = std::max(0.0, t_arrival_ - s_.wake_margin);
       t_specimen_end_ = t_arrival_ + s_.specimen_time;
-      // Gauges record the faces' history L/c later.
-      t_end_ = t_specimen_end_ + std::max((s_.incident.length - s_.gauges.incident_position) / c_in,
-                                          s_.gauges.transmitted_position / transmitted_->c0()) +
+      // Gauges record the faces' history L/c later (the reflected wave of a
+      // particle bar is a slower tensile one).
+      t_end_ = t_specimen_end_ +
+               std::max((incident_->length() - s_.gauges.incident_position) / incident_->slowest_wave_speed(),
+                        s_.gauges.transmitted_position / transmitted_->slowest_wave_speed()) +
                2 * s_.sample_interval;
       dt_bars_ = std::min(incident_->stable_time_step(), transmitted_->stable_time_step());
     }
@@ -445,9 +456,23 @@ namespace kolsky::scenes
       dt_coupled_ = dt_bars_;
       if (with_specimen_)
         {
-          coupled_ = std::make_unique<coupling::BarSpecimenCoupling>(
-            *model_, std::vector<coupling::FaceLink>{{incident_.get(), 1, wall_in_, "incident"},
-                                                     {transmitted_.get(), 0, wall_out_, "transmitted"}});
+          if (s_.incident.particles)
+            {
+              // the incident bar's x = length end and the transmitted bar's
+              // x = 0 end just touch the disc, their axes on its axis
+              using coupling::ParticleBarSpecimenCoupling;
+              dem::ParticleBar &in = *incident_->particle_bar(), &out = *transmitted_->particle_bar();
+              incident_origin_x_ = ParticleBarSpecimenCoupling::touching_origin_x(*model_, in, 1, 0.0);
+              transmitted_origin_x_ = ParticleBarSpecimenCoupling::touching_origin_x(*model_, out, 0, 0.0);
+              const std::vector<coupling::ParticleFaceLink> links{{&in, 1, {incident_origin_x_, 0.0}, "incident"},
+                                                                  {&out, 0, {transmitted_origin_x_, 0.0}, "transmitted"}};
+              coupled_ = std::make_unique<coupling::ParticleBarSpecimenCoupling>(
+                *model_, links, coupling::InterfaceContactLaw{s_.wall_modulus, s_.wall_ratio, s_.wall_friction});
+            }
+          else
+            coupled_ = std::make_unique<coupling::BarSpecimenCoupling>(
+              *model_, std::vector<coupling::FaceLink>{{incident_->fe_bar(), 1, wall_in_, "incident"},
+                                                       {transmitted_->fe_bar(), 0, wall_out_, "transmitted"}});
           const double stable = coupled_->stable_time_step();
           const double requested = s_.integration.time_step;
           if (requested > 0)
@@ -598,9 +623,10 @@ namespace kolsky::scenes
     /// transmitted bar's through a penalty contact.
     void ShpbRun::couple_directly()
     {
+      fem::Bar &incident = *incident_->fe_bar();
       const double k =
-        s_.bar_contact_factor * s_.incident.youngs_modulus * incident_->area() / incident_->cell_size()[0];
-      direct_ = std::make_unique<fem::StrikerImpact>(*incident_, *transmitted_, 0.0, k);
+        s_.bar_contact_factor * incident.settings().youngs_modulus * incident.area() / incident.cell_size()[0];
+      direct_ = std::make_unique<fem::StrikerImpact>(incident, *transmitted_->fe_bar(), 0.0, k);
       S.set("bar_contact.stiffness_N_per_m", k);
       direct_->set_time_step(std::min(dt_bars_, 0.9 * direct_->critical_time_step()));
       direct_->initialize(0.0);
@@ -615,7 +641,7 @@ namespace kolsky::scenes
       phase.planned_end = until;
       phase.step = [this] {
         direct_->step();
-        return t_ += incident_->time_step();
+        return t_ += direct_->time_step();
       };
       if (sample_contact)
         phase.samplers.push_back(every_interval(0.0, s_.dem_interval, [this](double t) {
@@ -638,7 +664,7 @@ namespace kolsky::scenes
       check_dem_state(e, std::isfinite(f_in) && std::isfinite(f_out), s_.integration.energy_growth_limit, t);
       dem_series_->append({t, t - t_arrival_, f_in, f_out, e.kinetic_translational, e.kinetic_rotational,
                            e.strain_linear, e.strain_bond, e.slip_work, e.local_damping_work + e.viscous_damping_work,
-                           e.broken_bond_energy, e.wall_work.at(wall_in_), e.wall_work.at(wall_out_), residual,
+                           e.broken_bond_energy, coupled_->work_on_specimen(0), coupled_->work_on_specimen(1), residual,
                            double(crack_counts_[0]), double(crack_counts_[1]), double(crack_counts_[2]),
                            double(crack_counts_[3])});
       std::vector<double> row{t - t_arrival_};
@@ -661,10 +687,9 @@ namespace kolsky::scenes
     void ShpbRun::write_snapshots(unsigned index, double t)
     {
       const std::string n = std::to_string(index);
-      write_bar_snapshot((ctx_.output_folder / ("incident_bar_" + n + ".vtu")).string(), *incident_,
-                         model_->wall_spec(wall_in_).a.x - s_.incident.length, t);
-      write_bar_snapshot((ctx_.output_folder / ("transmitted_bar_" + n + ".vtu")).string(), *transmitted_,
-                         model_->wall_spec(wall_out_).a.x, t);
+      incident_->write_snapshot((ctx_.output_folder / ("incident_bar_" + n + ".vtu")).string(), incident_origin_x_, t);
+      transmitted_->write_snapshot((ctx_.output_folder / ("transmitted_bar_" + n + ".vtu")).string(),
+                                   transmitted_origin_x_, t);
       write_particle_snapshot(t, index);
       snapshots_written_ = index + 1;
     }
@@ -697,25 +722,6 @@ namespace kolsky::scenes
       io::write_vtu((ctx_.output_folder / name).string(), cloud, t);
     }
 
-    void ShpbRun::write_bar_snapshot(const std::string &path, fem::Bar &bar, double x0, double t)
-    {
-      io::PointCloud cloud;
-      std::vector<double> u, v;
-      const auto &displacement = bar.displacement();
-      const auto &velocity = bar.velocity();
-      for (unsigned i = 0; i < bar.n_dofs(); ++i)
-        if (bar.dof_component(i) == 0)
-          {
-            const auto point = bar.dof_point(i);
-            cloud.x.push_back(x0 + point[0]);
-            cloud.y.push_back(point[1]);
-            u.push_back(displacement[i]);
-            v.push_back(velocity[i]);
-          }
-      cloud.scalars = {{"axial_displacement", u}, {"axial_velocity", v}};
-      io::write_vtu(path, cloud, t);
-    }
-
     /// The three-wave analysis of the bar gauges, and the same stress from
     /// the faces' own forces.
     void ShpbRun::analyse_waves()
@@ -723,9 +729,9 @@ namespace kolsky::scenes
       const auto t0 = clock_type::now();
       analysis::GaugeRecord record{gauges_->times(), gauges_->column(0), gauges_->column(1)};
       analysis::ThreeWaveSetup &setup = s_.setup;
-      setup.incident_bar = {s_.incident.youngs_modulus, s_.incident.density, incident_->area()};
-      setup.transmitted_bar = {s_.transmitted.youngs_modulus, s_.transmitted.density, transmitted_->area()};
-      setup.gauge_a_to_specimen = s_.incident.length - s_.gauges.incident_position;
+      setup.incident_bar = incident_->wave_properties();
+      setup.transmitted_bar = transmitted_->wave_properties();
+      setup.gauge_a_to_specimen = incident_->length() - s_.gauges.incident_position;
       setup.gauge_b_to_specimen = s_.gauges.transmitted_position;
       setup.specimen_diameter = diameter_;
       setup.specimen_thickness = thickness_;
@@ -750,6 +756,13 @@ namespace kolsky::scenes
           // the faces' own forces.
           S.set("interface.peak_relative_difference_to_three_wave",
                 peak > 0 ? (waves_.dynamic_tensile_strength - peak) / peak : std::nan(""));
+          // The transmitted face alone against the transmitted bar's gauge
+          // (the one-wave analysis): no reflected wave enters either.
+          const double out_peak = 2 * *std::max_element(force_out_.begin(), force_out_.end()) /
+                                  (M_PI * diameter_ * thickness_);
+          S.set("interface.transmitted_face_peak_stress_Pa", out_peak);
+          S.set("interface.one_wave_relative_difference",
+                out_peak > 0 ? (waves_.one_wave_strength - out_peak) / out_peak : std::nan(""));
         }
       output_seconds_ += seconds_since(t0);
     }
@@ -777,11 +790,20 @@ namespace kolsky::scenes
       const auto &r = coupled_->interfaces();
       for (std::size_t k = 0; k < r.size(); ++k)
         {
-          const std::string key = "interface." + coupled_->links()[k].name;
+          const std::string key = "interface." + coupled_->link_name(k);
           S.set(key + ".work_into_specimen_bar_side_J", -r[k].work_bar_side);
           S.set(key + ".work_into_specimen_dem_side_J", r[k].work_dem_side);
           S.set(key + ".impulse_into_specimen_bar_side_N_s", -r[k].impulse_on_bar);
           S.set(key + ".impulse_into_specimen_dem_side_N_s", r[k].impulse_on_dem);
+          // the bar side's work = the DEM side's + what the contacts hold or dissipated
+          const double held = coupled_->interface_energy_total(k), bar_side = -r[k].work_bar_side;
+          if (s_.incident.particles)
+            S.set(key + ".contact_energy_J", held);
+          S.set(key + ".work_mismatch_relative",
+                bar_side != 0 ? (bar_side - r[k].work_dem_side - held) / std::abs(bar_side) : 0.0);
+          S.set(key + ".impulse_mismatch_relative",
+                r[k].impulse_on_bar != 0 ? (r[k].impulse_on_dem + r[k].impulse_on_bar) / std::abs(r[k].impulse_on_bar)
+                                         : 0.0);
         }
     }
 

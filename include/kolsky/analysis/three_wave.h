@@ -9,11 +9,20 @@ namespace kolsky::analysis
   /// A bar of the SHPB as the 1-D wave analysis sees it.
   struct BarProperties
   {
-    double youngs_modulus = 210e9; // Pa
+    double youngs_modulus = 210e9; // Pa (in compression, when the bar is bimodular)
     double density = 7800;         // kg/m^3
     double area = 0;               // m^2, the cross-section convention of the run
-    double wave_speed() const;     // sqrt(E/rho), m/s
+    /// Pa; NaN: the same as in compression. A bar of bonded disks whose
+    /// contacts bear only in compression (the paper's particle bars) is
+    /// stiffer in compression than in tension.
+    double tensile_youngs_modulus = std::nan("");
+    double wave_speed() const;     // sqrt(E/rho) in compression, m/s
     double impedance() const;      // rho c A, kg/s
+    bool bimodular() const { return std::isfinite(tensile_youngs_modulus); }
+    /// The axial force of two waves' strains, each alone in an unstrained
+    /// bar when it was measured, compression positive: -E A (eps_1 + eps_2),
+    /// with E the modulus of each strain's sign, N.
+    double force(double strain_1, double strain_2 = 0.0) const;
   };
 
   /// Gauge records of one test, simulated or measured. Strains are engineering
@@ -69,6 +78,12 @@ namespace kolsky::analysis
     double stress_rate_secant = 0;
     double strain_rate = 0;          // 1/s, stress_rate_fit / E_s
     double strain_rate_secant = 0;   // 1/s, stress_rate_secant / E_s (the paper's eq. 5)
+    /// The transmitted wave alone (the one-wave analysis): the peak of
+    /// 2 P2 / (pi D t) and its time. It needs no reflected wave, so it holds
+    /// where the incident face's force cannot be trusted (overlapping waves,
+    /// a bimodular incident bar), if the disc is in equilibrium.
+    double one_wave_strength = 0;     // Pa
+    double one_wave_time_of_peak = 0; // s
     /// The equilibrium windows that hold the peak: the run of samples around
     /// it with |eta| (|xi|) within the tolerance, as the paper reads its
     /// 50-106 us off the stress curve. Both ends NaN when the faces disagree

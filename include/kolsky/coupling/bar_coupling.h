@@ -10,6 +10,7 @@
 // at those points, so that the work through the interface is one product
 // seen from both sides.
 
+#include <kolsky/coupling/specimen_coupling.h>
 #include <kolsky/dem/model.h>
 #include <kolsky/fem/bar.h>
 
@@ -28,20 +29,10 @@ namespace kolsky::coupling
     std::string name;      ///< "incident" / "transmitted", in messages and results
   };
 
-  /// Interface bookkeeping of one link [SI]. Forces are on the bar, +x.
-  struct InterfaceRecord
-  {
-    double force = 0;          ///< axial force the specimen exerts on the bar face at the last step [N]
-    double impulse_on_bar = 0; ///< time integral of that force [N s]
-    double impulse_on_dem = 0; ///< time integral of the wall force on the particles [N s]
-    double work_bar_side = 0;  ///< 1/2 (F^n + F^n+1) (u^n+1 - u^n), u the FE face motion at the load points [J]
-    double work_dem_side = 0;  ///< the DEM wall's own account of the work done on the particles [J]
-  };
-
   /// Steps DEM and bars together with one common step, in the order of
   /// doc/model.md 3.3: half-kick both, drift both, faces -> walls, DEM forces,
   /// wall forces -> faces, FE forces, half-kick both.
-  class BarSpecimenCoupling
+  class BarSpecimenCoupling : public SpecimenCoupling
   {
   public:
     BarSpecimenCoupling(dem::Model &model, std::vector<FaceLink> links);
@@ -49,22 +40,18 @@ namespace kolsky::coupling
     /// The common stable step: the DEM's, each bar's, and each interface's
     /// (the face nodes' lumped mass against the bar stiffness plus the summed
     /// normal stiffness of the wall contacts that can act on them).
-    double stable_time_step();
-    /// Which component limits it, as a sentence.
-    std::string stable_time_step_limiter();
-    /// core::InputError naming the limiting component when dt is too large.
-    void check_time_step(double dt);
+    double stable_time_step() override;
+    std::string stable_time_step_limiter() override;
+    void check_time_step(double dt) override;
+    void step(double dt) override;
 
-    /// One coupled step of dt. The bars must have been initialised.
-    void step(double dt);
-
-    const std::vector<InterfaceRecord> &interfaces() const { return records_; }
-    /// Wall-clock seconds spent in the DEM and in the bars by step().
-    struct Timing
-    {
-      double dem = 0, bars = 0;
-    };
-    const Timing &timing() const { return timing_; }
+    /// work_bar_side is 1/2 (F^n + F^n+1) (u^n+1 - u^n), u the FE face
+    /// motion at the load points; work_dem_side the DEM wall's own account.
+    const std::vector<InterfaceRecord> &interfaces() const override { return records_; }
+    const std::string &link_name(std::size_t link) const override { return links_.at(link).name; }
+    /// The wall's work account (it starts when the DEM's account is reset).
+    double work_on_specimen(std::size_t link) const override { return model_.wall_work(links_.at(link).wall); }
+    const Timing &timing() const override { return timing_; }
     const std::vector<FaceLink> &links() const { return links_; }
     double time() const { return time_; }
 

@@ -9,7 +9,7 @@
 // and the contacts' own strain energy and slip separately, so that
 // work on the bar + work on the specimen + interface energy = 0.
 
-#include <kolsky/coupling/bar_coupling.h>
+#include <kolsky/coupling/specimen_coupling.h>
 #include <kolsky/dem/model.h>
 #include <kolsky/dem/particle_bar.h>
 
@@ -51,32 +51,45 @@ namespace kolsky::coupling
   /// half-kick and drift the DEM, DEM forces, the bars' step with the
   /// interface contacts computed once their end columns have moved, the
   /// DEM's closing half kick.
-  class ParticleBarSpecimenCoupling
+  class ParticleBarSpecimenCoupling : public SpecimenCoupling
   {
   public:
     ParticleBarSpecimenCoupling(dem::Model &model, std::vector<ParticleFaceLink> links,
                                 const InterfaceContactLaw &law);
 
+    /// The x of a bar's origin at which the disks of its `end` column just
+    /// touch the nearest specimen particle, the bar's axis at y = `axis_y`,
+    /// the bar on the specimen's -x side when end = 1 and on its +x side
+    /// when end = 0. The end disks are round, so that between two rows the
+    /// bar's end lies back from the plane of their tips: a bar placed with
+    /// its tips on the specimen's outermost point may touch nothing.
+    static double touching_origin_x(const dem::Model &model, const dem::ParticleBar &bar, unsigned end,
+                                    double axis_y);
+
     /// The common stable step: the DEM's, each bar's, and a bound for the
     /// disks on either side of the interface with the stiffness its contacts
     /// can add to them.
-    double stable_time_step();
-    std::string stable_time_step_limiter();
-    /// core::InputError naming the limiting component when dt is too large.
-    void check_time_step(double dt);
+    double stable_time_step() override;
+    std::string stable_time_step_limiter() override;
+    void check_time_step(double dt) override;
 
     /// One coupled step of dt (the bars' time step is set to it).
-    void step(double dt);
+    void step(double dt) override;
 
-    const std::vector<InterfaceRecord> &interfaces() const { return records_; }
+    /// Work on either side is trapezoidal in the contact forces over each
+    /// step's motion of the disks they act on.
+    const std::vector<InterfaceRecord> &interfaces() const override { return records_; }
+    const std::string &link_name(std::size_t link) const override { return links_.at(link).name; }
+    double work_on_specimen(std::size_t link) const override { return records_.at(link).work_dem_side; }
     InterfaceEnergy interface_energy(std::size_t link) const;
+    double interface_energy_total(std::size_t link) const override
+    {
+      const InterfaceEnergy e = interface_energy(link);
+      return e.strain + e.slip;
+    }
     /// Contacts of a link now.
     std::size_t contact_count(std::size_t link) const { return links_state_.at(link).pairs.size(); }
-    struct Timing
-    {
-      double dem = 0, bars = 0;
-    };
-    const Timing &timing() const { return timing_; }
+    const Timing &timing() const override { return timing_; }
     double time() const { return time_; }
 
   private:

@@ -27,6 +27,7 @@ namespace kolsky::fem
     /// Sets dt on both bars (each refuses a dt above its own stable step) and
     /// refuses one above safety × critical_time_step().
     void set_time_step(double dt);
+    double time_step() const { return dt_; }
     void initialize(double t = 0.0);
     /// One velocity-Verlet step of both bars with the contact between drift
     /// and force evaluation.

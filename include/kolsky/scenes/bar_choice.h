@@ -26,6 +26,9 @@ namespace kolsky::scenes
 #endif
     double gauge_radius = 2.5e-3;      ///< m, the measurement circles of a particle bar
 
+    double length() const;   ///< m, as the subsection sets it
+    double diameter() const; ///< m (a particle bar's strip width)
+
     static void declare(core::ParameterSet &prm, const std::string &subsection, const fem::BarSettings &defaults,
                         const fem::BarInput::Options &options);
     static BarChoice parse(const core::ParameterSet &prm, const std::string &subsection, const std::string &name,

@@ -27,6 +27,7 @@ namespace
     double transmission = 0.3;
     double delay = 10e-6;
     double unbalance = 0.0; // extra reflected strain breaking equilibrium
+    double reflected_scale = 1.0; // a tensile reflected strain for its stress: E / E_tension of a bimodular bar
 
     double transmitted_at_face(double tau) const { return transmission * amplitude * pulse(tau - delay, T); }
     double incident_at_face(double tau) const { return amplitude * pulse(tau, T); }
@@ -44,7 +45,9 @@ namespace
       for (double t = 0; t < 900e-6; t += dt)
         {
           record.time.push_back(t);
-          record.incident.push_back(incident_at_face(t - t_start) + reflected_at_face(t - t_start - 2 * ta));
+          const double reflected = reflected_at_face(t - t_start - 2 * ta);
+          record.incident.push_back(incident_at_face(t - t_start) +
+                                    (reflected > 0 ? reflected_scale : 1.0) * reflected);
           record.transmitted.push_back(transmitted_at_face(t - t_start - ta - tb));
         }
     }
@@ -88,6 +91,29 @@ TEST(ThreeWave, RecoversKnownForcesInEquilibrium)
   EXPECT_LT(r.eta_window_start, s.delay + 0.1 * s.T);
   EXPECT_GT(r.eta_window_end, s.delay + 0.9 * s.T);
   EXPECT_TRUE(r.warning.empty()) << r.warning;
+}
+
+TEST(ThreeWave, ABimodularBarTakesEachWavesModulusFromItsSign)
+{
+  // A bar half as stiff in tension: the reflected (tensile) wave carries its
+  // stress with twice the strain, and the faces are still in equilibrium.
+  Synthetic s;
+  s.setup.incident_bar.tensile_youngs_modulus = 0.5 * s.setup.incident_bar.youngs_modulus;
+  s.reflected_scale = 2.0;
+  s.build();
+  const auto r = analyse_three_waves(s.record, s.setup);
+  const double ea = s.setup.incident_bar.youngs_modulus * s.setup.incident_bar.area;
+  double worst = 0;
+  for (std::size_t i = 0; i < r.time.size(); ++i)
+    {
+      const double p = -ea * s.transmitted_at_face(r.time[i]);
+      worst = std::max(worst, std::abs(r.force_incident_face[i] - p));
+    }
+  EXPECT_LT(worst, 2e-3 * -ea * s.transmission * s.amplitude);
+  // read as one modulus, the same record is far from equilibrium
+  s.setup.incident_bar.tensile_youngs_modulus = std::nan("");
+  const auto one = analyse_three_waves(s.record, s.setup);
+  EXPECT_GT(std::abs(one.dynamic_tensile_strength / r.dynamic_tensile_strength - 1), 0.1);
 }
 
 TEST(ThreeWave, MeasuresAKnownImbalance)
