@@ -10,6 +10,7 @@
 #include <kolsky/coupling/bar_coupling.h>
 #include <kolsky/coupling/particle_bar_coupling.h>
 #include <kolsky/dem/measurement.h>
+#include <kolsky/dem/particle_bar_contact.h>
 #include <kolsky/fem/bar_input.h>
 #include <kolsky/fem/striker.h>
 #include <kolsky/grains/specimen_file.h>
@@ -117,9 +118,10 @@ namespace kolsky::scenes
         prm.declare("Wall stiffness ratio", "2.5", Double(0), "k_n / k_s of the particle-bar contacts.");
         prm.declare("Wall friction", "0.0", Double(0), "Friction coefficient between particles and bars.");
         prm.declare("Bar contact stiffness factor", "10", Double(1),
-                    "Source = none: the penalty stiffness of the bar-to-bar contact as a multiple of E A / h (one "
+                    "Source = none, FE bars: the penalty stiffness of the bar-to-bar contact as a multiple of E A / h (one "
                     "element of the incident bar). A spring k between bars of impedance Z reflects about "
-                    "omega Z / (2 k) of a wave of angular frequency omega; the stable step shrinks as sqrt(k).");
+                    "omega Z / (2 k) of a wave of angular frequency omega; the stable step shrinks as sqrt(k). Particle "
+                    "bars touch row by row through their own contact part (Contact modulus), without a bond.");
       }
       {
         auto s = prm.subsection("Integration");
@@ -176,11 +178,6 @@ namespace kolsky::scenes
         }
       s_.pulse = fem::PulseInput::parse(prm);
       s_.source.parse(prm, s_.recipe);
-      if (s_.incident.particles && s_.source.source == "none")
-        {
-          auto s = prm.subsection("Specimen source");
-          prm.fail("Source", "build or file with particle bars (bars in direct contact, Source = none, are FE bars)");
-        }
       {
         auto s = prm.subsection("Interface");
         s_.wall_modulus = prm.get_positive("Wall modulus");
@@ -283,7 +280,9 @@ namespace kolsky::scenes
       double incident_origin_x_ = 0, transmitted_origin_x_ = 0; // global x of the bars' x = 0 ends
       std::vector<dem::StrainGauge> specimen_gauges_;
       std::unique_ptr<coupling::SpecimenCoupling> coupled_;
-      std::unique_ptr<fem::StrikerImpact> direct_;
+      std::unique_ptr<fem::StrikerImpact> direct_;                   // FE bars in contact
+      std::unique_ptr<dem::ParticleBarContact> direct_particles_;   // particle bars in contact
+      double direct_dt_ = 0;
 
       // the times
       double t_ = 0, t_arrival_ = 0, t_wake_ = 0, t_specimen_end_ = 0, t_end_ = 0;
@@ -623,12 +622,23 @@ namespace kolsky::scenes
     /// transmitted bar's through a penalty contact.
     void ShpbRun::couple_directly()
     {
+      if (s_.incident.particles)
+        {
+          // the bars' own contacts: the lattice pair's contact part without its bond
+          dem::ParticleBar &in = *incident_->particle_bar();
+          direct_particles_ = std::make_unique<dem::ParticleBarContact>(in, *transmitted_->particle_bar(),
+                                                                       in.settings().contact_modulus);
+          direct_dt_ = std::min(dt_bars_, direct_particles_->stable_time_step());
+          direct_particles_->set_time_step(direct_dt_); // the bars are initialised and at rest
+          return;
+        }
       fem::Bar &incident = *incident_->fe_bar();
       const double k =
         s_.bar_contact_factor * incident.settings().youngs_modulus * incident.area() / incident.cell_size()[0];
       direct_ = std::make_unique<fem::StrikerImpact>(incident, *transmitted_->fe_bar(), 0.0, k);
       S.set("bar_contact.stiffness_N_per_m", k);
-      direct_->set_time_step(std::min(dt_bars_, 0.9 * direct_->critical_time_step()));
+      direct_dt_ = std::min(dt_bars_, 0.9 * direct_->critical_time_step());
+      direct_->set_time_step(direct_dt_);
       direct_->initialize(0.0);
     }
 
@@ -640,14 +650,18 @@ namespace kolsky::scenes
       phase.goes_on = [until](double t) { return t < until - 1e-15; };
       phase.planned_end = until;
       phase.step = [this] {
-        direct_->step();
-        return t_ += direct_->time_step();
+        if (direct_particles_)
+          direct_particles_->step();
+        else
+          direct_->step();
+        return t_ += direct_dt_;
       };
       if (sample_contact)
         phase.samplers.push_back(every_interval(0.0, s_.dem_interval, [this](double t) {
           face_time_.push_back(t - t_arrival_);
-          force_in_.push_back(direct_->contact_force());
-          force_out_.push_back(direct_->contact_force());
+          const double f = direct_particles_ ? direct_particles_->force() : direct_->contact_force();
+          force_in_.push_back(f);
+          force_out_.push_back(f);
         }));
       phase.samplers.push_back([this](double) { ctx_.results.flush_if_due(); });
       return phase;

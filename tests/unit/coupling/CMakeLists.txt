@@ -1,2 +1,3 @@
 kolsky_unit_test(NAME test_coupling SOURCES bar_coupling_test.cc DEPENDS kolsky_coupling)
 kolsky_unit_test(NAME test_particle_bar_coupling SOURCES particle_bar_coupling_test.cc DEPENDS kolsky_coupling)
+kolsky_unit_test(NAME test_bar_contact SOURCES bar_contact_test.cc DEPENDS kolsky_coupling)
