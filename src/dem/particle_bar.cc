@@ -491,6 +491,7 @@ namespace kolsky::dem
     for (const Interval &r : ranges)
       total += r.last - r.first;
     active_columns_ = total;
+    particle_steps_ += std::uint64_t(total) * layout_.rows;
 
     // One run of columns a thread. The runs' first columns and the columns
     // before them move first, so that no thread reads a column that another

@@ -931,6 +931,8 @@ namespace kolsky::scenes
       S.set("wall_time_s.bars", bar_seconds_);
       S.set("wall_time_s.coupling", coupling_seconds_);
       S.set("wall_time_s.output_and_analysis", output_seconds_);
+      incident_->report(S, "bars.incident"); // with the steps made
+      transmitted_->report(S, "bars.transmitted");
       const double tolerance = s_.setup.equilibrium_tolerance;
       std::cout << "shpb: peak tensile stress " << waves_.dynamic_tensile_strength / 1e6 << " MPa at "
                 << waves_.time_of_peak * 1e6 << " us (paper " << test1::strength / 1e6 << " MPa at "

@@ -133,6 +133,8 @@ namespace kolsky::scenes
       S.set(key + ".youngs_modulus_compression_Pa", bar_.lattice().youngs_modulus(true, t));
       S.set(key + ".youngs_modulus_tension_Pa", bar_.lattice().youngs_modulus(false, t));
       S.set(key + ".memory_bytes", bar_.bytes());
+      S.set(key + ".steps", std::size_t(bar_.step_count()));
+      S.set(key + ".particle_steps", std::size_t(bar_.particle_steps()));
     }
 
     void ParticleShpbBar::write_snapshot(const std::string &path, double x0, double t) const

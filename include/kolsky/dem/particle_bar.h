@@ -148,6 +148,8 @@ namespace kolsky::dem
     std::uint64_t step_count() const { return steps_; }
     /// Columns the last step computed (the rest held no motion), for cost reports.
     std::size_t active_columns() const { return active_columns_; }
+    /// Disk steps computed so far: the active columns' disks summed over the steps.
+    std::uint64_t particle_steps() const { return particle_steps_; }
     /// Sweep every column, reached or not (for the test that skipping changes nothing).
     void set_skip_quiet_columns(bool skip) { skip_quiet_ = skip; }
 
@@ -227,7 +229,7 @@ namespace kolsky::dem
     double pulse_end_ = 0;
     double dt_ = 0, time_ = 0;
     bool started_ = false; // initialize() has run
-    std::uint64_t steps_ = 0;
+    std::uint64_t steps_ = 0, particle_steps_ = 0;
     // columns from each end that may hold motion; the rest are exactly zero
     std::size_t reach_[2] = {0, 0};
     std::size_t active_columns_ = 0;
