@@ -37,6 +37,8 @@ STRIP = both('Cross section=strip')
 CASES = {
     'particles': ('the paper\'s particle bars (Table 2: 0.1 mm disks, E_c = Ebar_c = 210 GPa; 420 GPa and '
                   '7338 m/s in compression, 210 GPa and 5189 m/s in tension), strip', PARTICLE_JOB, []),
+    'particles-linear': ('the particle bars with bonds alone (Contact modulus = 0): 210 GPa and 5189 m/s both ways, '
+                         'a linear bar', PARTICLE_JOB, both('Contact modulus=0')),
     'fem1d-strip': ('fem1d, steel 210 GPa, strip (A = d t)', FE_JOB, STRIP),
     'fem2d-strip': ('fem2d plane-stress strip, steel 210 GPa, nu 0.3', FE_JOB,
                     STRIP + both('Model=fem2d')),

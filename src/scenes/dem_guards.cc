@@ -9,16 +9,21 @@ namespace kolsky::scenes
 {
   using core::message_number;
 
-  void check_dem_state(const dem::Energies &e, bool finite, double energy_limit, double t)
+  void check_dem_state(const dem::Energies &e, bool finite, double energy_limit, double t, double energy_scale)
   {
     const double residual = e.residual();
     if (!finite || !std::isfinite(residual))
       throw core::RunAborted("the DEM state is not finite (NaN or infinity) at t = " + message_number(t) +
                              " s: the time step is too large for the contact stiffness; lower Integration/Time step");
-    if (e.input_work() > 1e-9 && std::abs(residual) > energy_limit * std::abs(e.input_work()))
+    const double reference = std::max(std::abs(e.input_work()), energy_scale);
+    if (reference > 1e-9 && std::abs(residual) > energy_limit * reference)
       throw core::RunAborted("the DEM energy balance residual " + message_number(residual) + " J exceeds " +
                              message_number(energy_limit) + " (Integration/Energy growth limit) of the input work " +
-                             message_number(e.input_work()) + " J at t = " + message_number(t) +
+                             message_number(e.input_work()) + " J" +
+                             (energy_scale > std::abs(e.input_work())
+                                ? " (of " + message_number(energy_scale) + " J while the input is smaller)"
+                                : std::string()) +
+                             " at t = " + message_number(t) +
                              " s (energy growth: a numerical instability)");
   }
 

@@ -287,6 +287,7 @@ namespace kolsky::scenes
       // the times
       double t_ = 0, t_arrival_ = 0, t_wake_ = 0, t_specimen_end_ = 0, t_end_ = 0;
       double dt_bars_ = 0, dt_coupled_ = 0;
+      double incident_wave_energy_ = 0; // J, what the pulse sends into the incident bar
 
       // the records
       std::unique_ptr<UniformSampler> gauges_;
@@ -448,6 +449,15 @@ namespace kolsky::scenes
                         s_.gauges.transmitted_position / transmitted_->slowest_wave_speed()) +
                2 * s_.sample_interval;
       dt_bars_ = std::min(incident_->stable_time_step(), transmitted_->stable_time_step());
+      // The incident wave's energy, A / (rho c) times the integral of sigma^2.
+      const fem::Pulse &pulse = *s_.pulse.pulse;
+      const int samples = 4000;
+      double integral = 0;
+      for (int k = 0; k < samples; ++k)
+        integral += std::pow(pulse.value((k + 0.5) * pulse.end_time() / samples), 2);
+      const analysis::BarProperties bar = incident_->wave_properties();
+      incident_wave_energy_ = integral * pulse.end_time() / samples * bar.area * bar.area / bar.impedance();
+      S.set("bars.incident_wave_energy_J", incident_wave_energy_);
     }
 
     void ShpbRun::couple()
@@ -675,7 +685,8 @@ namespace kolsky::scenes
         ++crack_counts_[(cracks[cracks_seen_].transgranular ? 2 : 0) + (cracks[cracks_seen_].shear ? 1 : 0)];
       const double f_in = -coupled_->interfaces()[0].force, f_out = coupled_->interfaces()[1].force;
       const double residual = e.residual();
-      check_dem_state(e, std::isfinite(f_in) && std::isfinite(f_out), s_.integration.energy_growth_limit, t);
+      check_dem_state(e, std::isfinite(f_in) && std::isfinite(f_out), s_.integration.energy_growth_limit, t,
+                      1e-3 * incident_wave_energy_);
       dem_series_->append({t, t - t_arrival_, f_in, f_out, e.kinetic_translational, e.kinetic_rotational,
                            e.strain_linear, e.strain_bond, e.slip_work, e.local_damping_work + e.viscous_damping_work,
                            e.broken_bond_energy, coupled_->work_on_specimen(0), coupled_->work_on_specimen(1), residual,

@@ -13,8 +13,13 @@ namespace kolsky::scenes
 {
   /// Throws core::RunAborted when the DEM state at time t is not finite
   /// (`finite` false, or a NaN energy) or the energy balance residual
-  /// exceeds `energy_limit` of the input work (a numerical blow-up).
-  void check_dem_state(const dem::Energies &energies, bool finite, double energy_limit, double t);
+  /// exceeds `energy_limit` of the input work, or of `energy_scale` while
+  /// the input is smaller (a numerical blow-up). The scale keeps the first
+  /// contacts, whose O(dt^2) share of a tiny input is large, from reading as
+  /// a blow-up: a run that loads its specimen with a known energy passes a
+  /// small share of it (the SHPB scene: 1e-3 of the incident wave's).
+  void check_dem_state(const dem::Energies &energies, bool finite, double energy_limit, double t,
+                       double energy_scale = 0.0);
 
   /// The share of the smallest particle radius that a driven wall or row
   /// may travel in one step. A contact's force grows with the overlap the
