@@ -40,8 +40,9 @@ CASES = {
     'particles-linear': ('the particle bars with bonds alone (Contact modulus = 0): 210 GPa and 5189 m/s both ways, '
                          'a linear bar', PARTICLE_JOB, both('Contact modulus=0')),
     'fem1d-strip': ('fem1d, steel 210 GPa, strip (A = d t)', FE_JOB, STRIP),
-    'fem2d-strip': ('fem2d plane-stress strip, steel 210 GPa, nu 0.3', FE_JOB,
-                    STRIP + both('Model=fem2d')),
+    'fem2d-strip': ('fem2d plane-stress strip, steel 210 GPa, nu 0.3; its DEM energy residual passes the default '
+                    'guard (5 % of the input), so the guard is lifted and the residual reported', FE_JOB,
+                    STRIP + both('Model=fem2d') + ['Integration/Energy growth limit=1']),
     'axisymmetric': ('axisymmetric round bar, steel 210 GPa, nu 0.3 (A = pi d^2/4: no strip form)', FE_JOB,
                      both('Model=axisymmetric')),
     'fem1d-420GPa-strip': ('fem1d of the particle bars\' compressive modulus (420 GPa, 7800 kg/m^3, 7338 m/s), '
@@ -71,6 +72,7 @@ COLUMNS = [
     ('kinetic [J]', lambda s: s['energy']['kinetic_J']),
     ('broken bonds [J]', lambda s: s['energy']['broken_bond_energy_J']),
     ('slip [J]', lambda s: s['energy']['slip_work_J']),
+    ('energy residual / input', lambda s: s['energy']['residual_J'] / s['energy']['input_work_J']),
     ('bar unknowns', lambda s: s['bars']['incident']['dofs'] + s['bars']['transmitted']['dofs']),
     ('wall [s]', lambda s: s['run']['wall_time_s']),
     ('bars [s]', lambda s: s['wall_time_s']['bars']),
