@@ -79,7 +79,7 @@ namespace kolsky::fem
   std::string to_string(StiffnessOperator o) { return name_of(o, stiffness_operators); }
 
   // `kolsky bench fem` (400 cells along a 1.5 m bar, 8 across in 2D; table
-  // in examples/bar-convergence/README.md) measured the cell loop faster for
+  // in examples/wave-fidelity/README.md) measured the cell loop faster for
   // every model and order but one: 1.6-2.2x for fem1d p = 2..4, 1.9-3.7x
   // for the 2D models, the same ranking at 100 cells and with two threads.
   // Its element matrices stay in cache while the sparse product streams a

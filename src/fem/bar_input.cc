@@ -80,7 +80,7 @@ namespace kolsky::fem
     prm.declare("Stiffness operator", to_string(d.stiffness_operator), Selection("auto|sparse matrix|matrix-free"),
                 "How K u is computed: sparse matrix (assembled once), matrix-free (cell by cell from the element "
                 "matrices, no global matrix) or auto, the faster of the two for the model and order as measured "
-                "by `kolsky bench fem` (examples/bar-convergence/README.md). Both give the same product to round-off.");
+                "by `kolsky bench fem` (examples/wave-fidelity/README.md). Both give the same product to round-off.");
   }
 
   BarSettings BarInput::parse(const core::ParameterSet &prm, const std::string &subsection, const std::string &name,

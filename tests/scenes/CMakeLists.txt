@@ -119,6 +119,15 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
     scene.bar_wave_matrix_free_same_bits_on_1_and_2_threads PROPERTIES TIMEOUT 120)
 endif()
 
+# The wave-fidelity study in its quick form (examples/wave-fidelity): the
+# orders, wave speeds and bounds its README states (wave_fidelity_test.py).
+if(bar_wave IN_LIST KOLSKY_SCENES AND TARGET kolsky_dem)
+  add_test(NAME example.wave_fidelity_quick
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/wave_fidelity_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_SOURCE_DIR}/examples/wave-fidelity/run.py ${CMAKE_CURRENT_BINARY_DIR}/wave_fidelity)
+  set_tests_properties(example.wave_fidelity_quick PROPERTIES TIMEOUT 300)
+endif()
+
 # A restart continues the same run: the time step in use and the scene's own
 # measurements come from the checkpoint; a checkpoint that does not belong to
 # the run, or is damaged, is refused (also by --validate). The tension
