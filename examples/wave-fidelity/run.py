@@ -236,7 +236,7 @@ def main():
             ref = refs[(r['pulse'], own)]
             ref_signal = None if ref is r else ref['signal']
         e = compare(r['signal'], ref_signal) if ref_signal is not None else None
-        lab = compare(r['signal'], refs[(r['pulse'], 'round')]['signal']) if not r is refs[(r['pulse'], 'round')] \
+        lab = compare(r['signal'], refs[(r['pulse'], 'round')]['signal']) if r is not refs[(r['pulse'], 'round')] \
             else None
         row = {k: r[k] for k in ('pulse', 'family', 'model', 'p', 'h', 'radius', 'unknowns', 'dt', 'steps', 'wall',
                                  'process_wall', 'max_rss_MB', 'bar_memory_MB')}
