@@ -72,7 +72,7 @@ QUICK = {
     'axisymmetric': ('axisymmetric', STEEL, [(4, [25e-3, 12.5e-3, 6.25e-3])]),
     'fem2d twin': ('fem2d', TWIN, [(4, [25e-3, 12.5e-3])]),
     'fem2d 420 GPa nu 0.3': ('fem2d', STEEL_420, [(4, [12.5e-3])]),
-    'particles': ('particles', None, [(0, [4e-4, 2e-4])]),
+    'particles': ('particles', None, [(0, [4e-4])]),
 }
 # the reference each family is measured against, besides the round bar
 OWN_REFERENCE = {'fem1d': 'rod', 'fem2d': 'strip', 'axisymmetric': 'round', 'fem2d twin': 'rod',

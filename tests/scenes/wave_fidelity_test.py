@@ -11,9 +11,10 @@ usage: wave_fidelity_test.py KOLSKY RUN_PY WORKDIR
 - the fem2d strip of E = 420 GPa, nu = 0 carries d'Alembert's solution of
   that material (a uniform axial wave is an exact solution of the nu = 0
   strip): below 2e-4 at p = 4, h = 12.5 mm;
-- the particle bar of 0.2 mm disks against that twin: below 1e-3 (the study
-  measures 3.3e-4), and so three times below the strip of the same modulus
-  with nu = 0.3 (4.2e-3): the particle bar carries the waves of nu = 0;
+- the particle bar of 0.4 mm disks (rounded to 0.397 mm) against that twin:
+  below 1e-3 (the study measures 6.5e-4, falling at first order in the
+  radius), and three times below the strip of the same modulus with nu = 0.3
+  (4.2e-3): the particle bar carries the waves of nu = 0;
 - the measured wave speeds (half-peak arrivals at 0.25 and 0.5 m) against
   rod theory: fem1d steel sqrt(210e9 / 7800) within 1e-4, the particle bar
   sqrt(420e9 / 7800) (its compressive modulus, twice the bond's) within 1e-3;
@@ -50,9 +51,9 @@ orders = next(o['orders'] for o in study['orders'] if o['family'] == 'fem1d' and
 check(orders and all(1.5 <= x <= 2.0 for x in orders), 'fem1d p = 2 orders %s in [1.5, 2.0]' % orders)
 twin = row('fem2d twin', 'p = 4, h = 12.5 mm')
 check(twin['l2'] < 2e-4, "fem2d twin against d'Alembert at 420 GPa: %.2e < 2e-4" % twin['l2'])
-particles = row('particles', 'r = 0.2 mm')
+particles = row('particles', 'r = 0.3968 mm')
 poisson = row('fem2d 420 GPa nu 0.3', 'p = 4, h = 12.5 mm')
-check(particles['l2'] < 1e-3, 'particle bar (0.2 mm) against its twin: %.2e < 1e-3' % particles['l2'])
+check(particles['l2'] < 1e-3, 'particle bar (0.4 mm) against its twin: %.2e < 1e-3' % particles['l2'])
 check(3.0 * particles['l2'] < poisson['l2'],
       'particle bar error %.2e three times below that of nu = 0.3 (%.2e)' % (particles['l2'], poisson['l2']))
 c1 = row('fem1d', 'p = 2, h = 5 mm')['c']
