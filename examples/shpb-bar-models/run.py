@@ -149,6 +149,7 @@ def plot(out, cases):
             force = d['force_incident_face'][:] + d['force_transmitted_face'][:]
         ax.plot(t * 1e6, force / (np.pi * DISC_DIAMETER * DISC_THICKNESS) / 1e6, label=name)
     ax.axhline(29.5, color='k', ls=':', lw=0.8, label='paper 29.5 MPa')
+    ax.set_ylim(-1, 35)  # a run that blows up (fem2d-strip here) leaves the axis
     ax.set_xlabel('time from the incident front at the face [us]')
     ax.set_ylabel('faces\' stress (F_in + F_out) / (pi D t) [MPa]')
     ax.legend(fontsize=8)
