@@ -235,6 +235,15 @@ namespace kolsky::scenes
         , with_specimen_(settings.source.source != "none")
       {}
 
+      /// The specimen, the bars, the faces, the times and the coupled step.
+      void build()
+      {
+        build_specimen();
+        build_bars();
+        place_faces();
+        plan_times();
+        couple();
+      }
       void build_specimen();
       void build_bars();
       void place_faces();
@@ -307,21 +316,13 @@ namespace kolsky::scenes
     void ShpbScene::check_before_run(RunContext &ctx)
     {
       ShpbRun run(s_, ctx);
-      run.build_specimen();
-      run.build_bars();
-      run.place_faces();
-      run.plan_times();
-      run.couple();
+      run.build();
     }
 
     void ShpbScene::run(RunContext &ctx)
     {
       ShpbRun run(s_, ctx);
-      run.build_specimen();
-      run.build_bars();
-      run.place_faces();
-      run.plan_times();
-      run.couple();
+      run.build();
       run.open_series();
       run.run_phases();
       run.analyse_waves();
