@@ -21,32 +21,31 @@ namespace kolsky::coupling
       return bars;
     }
 
-    /// Lateral points and weights at which a face force enters the bar. The
-    /// 2D disc touches the bar face along a line through the thickness t of
-    /// the specimen, centred on the axis: for the axisymmetric bar that line
-    /// covers r in [0, t/2] with a uniform load per unit length; for the
-    /// plane-stress strip (whose thickness is the specimen's) the force acts
-    /// at the centroid of the wall contacts; for the rod there is one node.
-    std::vector<std::pair<double, double>> load_points(const FaceLink &link, double centroid, double thickness)
+    /// Lateral points and weights at which a face force enters a bar whose
+    /// face stays flat for the DEM. The 2D disc touches the bar face along a
+    /// line through the thickness t of the specimen, centred on the axis: for
+    /// the axisymmetric bar that line covers r in [0, t/2] with a uniform load
+    /// per unit length; for the rod there is one node. (The plane-stress
+    /// strip's face bends under the disc: its wall is flexible, see
+    /// flexible_face.)
+    std::vector<std::pair<double, double>> load_points(const FaceLink &link, double thickness)
     {
-      switch (link.bar->settings().model)
+      if (link.bar->settings().model == fem::BarModel::axisymmetric)
         {
-          case fem::BarModel::fem1d:
-            return {{0.0, 1.0}};
-          case fem::BarModel::fem2d:
-            return {{std::clamp(centroid, -link.bar->settings().diameter / 2, link.bar->settings().diameter / 2), 1.0}};
-          case fem::BarModel::axisymmetric:
-            {
-              const int n = 8;
-              const double half = std::min(thickness / 2, link.bar->settings().diameter / 2);
-              std::vector<std::pair<double, double>> points;
-              for (int k = 0; k < n; ++k)
-                points.emplace_back(half * (k + 0.5) / n, 1.0 / n);
-              return points;
-            }
+          const int n = 8;
+          const double half = std::min(thickness / 2, link.bar->settings().diameter / 2);
+          std::vector<std::pair<double, double>> points;
+          for (int k = 0; k < n; ++k)
+            points.emplace_back(half * (k + 0.5) / n, 1.0 / n);
+          return points;
         }
       return {{0.0, 1.0}};
     }
+
+    /// The plane-stress strip lies in the disc's plane: its face is the line
+    /// the disc touches, and it bends where the disc presses it. Its wall
+    /// follows every face node, so that a contact meets the face where it is.
+    bool flexible_face(const FaceLink &link) { return link.bar->settings().model == fem::BarModel::fem2d; }
 
     /// Displacement and velocity of the face where the load acts: the load
     /// points' weighted sum of the face trace's interpolation. Moving the
@@ -69,7 +68,8 @@ namespace kolsky::coupling
 
   BarSpecimenCoupling::BarSpecimenCoupling(dem::Model &model, std::vector<FaceLink> links)
     : model_(model), links_(std::move(links)), bars_(distinct_bars(links_)), records_(links_.size()),
-      points_(links_.size()), last_u_(links_.size(), 0.0), last_dem_work_(links_.size(), 0.0)
+      points_(links_.size()), flexible_(links_.size()), last_u_(links_.size(), 0.0),
+      last_dem_work_(links_.size(), 0.0)
   {
     for (const auto &l : links_)
       {
@@ -81,8 +81,36 @@ namespace kolsky::coupling
     for (std::size_t k = 0; k < links_.size(); ++k)
       {
         last_dem_work_[k] = model_.wall_work(links_[k].wall);
-        points_[k] = load_points(links_[k], 0.0, model_.thickness());
+        points_[k] = load_points(links_[k], model_.thickness());
+        if (flexible_face(links_[k]))
+          make_flexible(k);
       }
+  }
+
+  void BarSpecimenCoupling::make_flexible(std::size_t link)
+  {
+    const FaceLink &l = links_[link];
+    const fem::FaceTrace &trace = l.bar->face_trace(l.face);
+    FlexibleFace &f = flexible_[link];
+    f.node.resize(trace.n_nodes());
+    for (unsigned k = 0; k < trace.n_nodes(); ++k)
+      f.node[k] = k;
+    std::sort(f.node.begin(), f.node.end(),
+              [&](unsigned i, unsigned j) { return trace.node(i).lateral < trace.node(j).lateral; });
+    // The wall runs along y; a station is where the wall crosses y = lateral.
+    const auto &spec = model_.wall_spec(l.wall);
+    const double length = std::hypot(spec.b.x - spec.a.x, spec.b.y - spec.a.y);
+    const double ty = (spec.b.y - spec.a.y) / length;
+    if (std::abs(ty) < 0.5)
+      throw std::invalid_argument("coupling: the wall of link '" + l.name + "' does not run across the bar's face");
+    std::vector<double> stations;
+    for (const unsigned k : f.node)
+      stations.push_back(std::clamp((trace.node(k).lateral - spec.a.y) / ty, 0.0, length));
+    model_.set_wall_profile(l.wall, stations, {1.0, 0.0});
+    f.u.assign(f.node.size(), 0.0);
+    f.v.assign(f.node.size(), 0.0);
+    f.last_u.assign(f.node.size(), 0.0);
+    f.last_force.assign(f.node.size(), 0.0);
   }
 
   double BarSpecimenCoupling::interface_stiffness(const FaceLink &link) const
@@ -166,8 +194,20 @@ namespace kolsky::coupling
   {
     for (std::size_t k = 0; k < links_.size(); ++k)
       {
-        const auto [u, v] = face_motion(*links_[k].bar, links_[k].face, points_[k]);
-        model_.set_wall_state(links_[k].wall, {u, 0.0}, {v, 0.0});
+        const FaceLink &l = links_[k];
+        FlexibleFace &f = flexible_[k];
+        if (!f.node.empty())
+          {
+            for (std::size_t j = 0; j < f.node.size(); ++j)
+              {
+                f.u[j] = l.bar->face_node_displacement(l.face, f.node[j]);
+                f.v[j] = l.bar->face_node_velocity(l.face, f.node[j]);
+              }
+            model_.set_wall_profile_state(l.wall, f.u, f.v);
+            continue;
+          }
+        const auto [u, v] = face_motion(*l.bar, l.face, points_[k]);
+        model_.set_wall_state(l.wall, {u, 0.0}, {v, 0.0});
       }
   }
 
@@ -177,32 +217,51 @@ namespace kolsky::coupling
       {
         const FaceLink &l = links_[k];
         const dem::Vec2 f = model_.wall_force(l.wall); // force of the particles on the wall
-        // The force enters the bar at the load points the wall moved with in
-        // this step, so that the work on both sides is the same product.
-        if (forces_started_)
-          for (const auto &[lateral, weight] : points_[k])
-            l.bar->add_face_force(l.face, lateral, weight * f.x);
-        const double u = face_motion(*l.bar, l.face, points_[k]).first;
         InterfaceRecord &r = records_[k];
-        if (forces_started_)
+        FlexibleFace &flex = flexible_[k];
+        if (!flex.node.empty())
           {
-            r.impulse_on_bar += 0.5 * (r.force + f.x) * dt;
-            // The particles feel -f; velocity Verlet applies the trapezoid.
-            r.impulse_on_dem -= 0.5 * (r.force + f.x) * dt;
-            r.work_bar_side += 0.5 * (r.force + f.x) * (u - last_u_[k]);
+            // Each station's force enters its own face node, which the wall
+            // followed in this step: the work is sum_j F_j du_j on both sides.
+            const std::vector<double> &station_force = model_.wall_profile_forces(l.wall);
+            double work = 0;
+            for (std::size_t j = 0; j < flex.node.size(); ++j)
+              {
+                if (forces_started_)
+                  {
+                    l.bar->add_face_force(l.face, l.bar->face_trace(l.face).node(flex.node[j]).lateral,
+                                          station_force[j]);
+                    work += 0.5 * (flex.last_force[j] + station_force[j]) * (flex.u[j] - flex.last_u[j]);
+                  }
+                flex.last_force[j] = station_force[j];
+                flex.last_u[j] = flex.u[j];
+              }
+            if (forces_started_)
+              {
+                r.impulse_on_bar += 0.5 * (r.force + f.x) * dt;
+                r.impulse_on_dem -= 0.5 * (r.force + f.x) * dt;
+                r.work_bar_side += work;
+              }
+          }
+        else
+          {
+            // The force enters the bar at the load points the wall moved with
+            // in this step, so that the work on both sides is the same product.
+            if (forces_started_)
+              for (const auto &[lateral, weight] : points_[k])
+                l.bar->add_face_force(l.face, lateral, weight * f.x);
+            const double u = face_motion(*l.bar, l.face, points_[k]).first;
+            if (forces_started_)
+              {
+                r.impulse_on_bar += 0.5 * (r.force + f.x) * dt;
+                // The particles feel -f; velocity Verlet applies the trapezoid.
+                r.impulse_on_dem -= 0.5 * (r.force + f.x) * dt;
+                r.work_bar_side += 0.5 * (r.force + f.x) * (u - last_u_[k]);
+              }
+            last_u_[k] = u;
           }
         r.force = f.x;
         r.work_dem_side = model_.wall_work(l.wall) - last_dem_work_[k];
-        last_u_[k] = u;
-
-        // Where the next step's load acts: the centroid of the contact forces
-        // across the face, from their moment about the wall's centre
-        // (M = -(y_c - y_0) F_x when F_y is small).
-        const auto &spec = model_.wall_spec(l.wall);
-        const dem::Vec2 centre{0.5 * (spec.a.x + spec.b.x) + model_.wall_offset(l.wall).x,
-                               0.5 * (spec.a.y + spec.b.y) + model_.wall_offset(l.wall).y};
-        const double centroid = std::abs(f.x) > 0 ? centre.y - model_.wall_moment(l.wall, centre) / f.x : 0.0;
-        points_[k] = load_points(l, centroid, model_.thickness());
       }
     forces_started_ = true;
   }

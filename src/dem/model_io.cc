@@ -70,6 +70,8 @@ namespace kolsky::dem
         io.pod(w.spec.stiffness_ratio), io.pod(w.spec.friction), io.str(w.spec.name);
         io.pod(w.offset), io.pod(w.velocity), io.pod(w.force), io.pod(w.offset_at_forces);
         io.pod(w.moment_origin), io.pod(w.work), io.pod(w.travel);
+        io.pod(w.direction), io.vec(w.station), io.vec(w.shape_u), io.vec(w.shape_v);
+        io.vec(w.shape_u_at_forces), io.vec(w.station_force), io.vec(w.station_force_old);
       }
     io.vec(m.cracks_.records_);
     io.pod(m.time_), io.pod(m.steps_), io.pod(m.rebuilds_), io.pod(list.travel_), io.pod(list.valid_);

@@ -44,6 +44,99 @@ namespace kolsky::dem
     w.velocity = velocity;
   }
 
+  void Walls::set_profile(std::size_t id, std::vector<double> stations, Vec2 direction)
+  {
+    Wall &w = walls_.at(id);
+    if (w.spec.drive != WallDrive::external)
+      throw std::logic_error("DEM wall '" + w.spec.name + "': only an externally driven wall can be flexible");
+    const double length = std::hypot(w.spec.b.x - w.spec.a.x, w.spec.b.y - w.spec.a.y);
+    const double norm   = std::hypot(direction.x, direction.y);
+    if (stations.size() < 2 || !std::is_sorted(stations.begin(), stations.end()) ||
+        std::adjacent_find(stations.begin(), stations.end()) != stations.end() || stations.front() < 0 ||
+        stations.back() > length * (1 + 1e-12) || !(norm > 0))
+      throw std::invalid_argument("DEM wall '" + w.spec.name +
+                                  "': a flexible wall needs two or more distinct ascending stations within its "
+                                  "length and a nonzero direction");
+    w.direction = {direction.x / norm, direction.y / norm};
+    w.station   = std::move(stations);
+    const std::size_t n = w.station.size();
+    w.shape_u.assign(n, 0.0);
+    w.shape_v.assign(n, 0.0);
+    w.shape_u_at_forces.assign(n, 0.0);
+    w.station_force.assign(n, 0.0);
+    w.station_force_old.assign(n, 0.0);
+  }
+
+  void Walls::set_profile_state(std::size_t id, const std::vector<double> &u, const std::vector<double> &v)
+  {
+    Wall &w = walls_.at(id);
+    if (u.size() != w.station.size() || v.size() != w.station.size())
+      throw std::invalid_argument("DEM wall '" + w.spec.name + "': the profile state needs one value per station");
+    double moved = 0;
+    for (std::size_t j = 0; j < u.size(); ++j)
+      moved = std::max(moved, std::abs(u[j] - w.shape_u[j]));
+    w.travel += moved;
+    w.shape_u = u;
+    w.shape_v = v;
+  }
+
+  WallPoint Walls::contact_point(std::size_t id, Vec2 p) const
+  {
+    Vec2 a, b;
+    segment(id, a, b);
+    const Wall &wall = walls_[id];
+    if (wall.station.empty())
+      {
+        WallPoint point;
+        point.at       = closest_on_segment(a, b, p);
+        point.velocity = wall.velocity;
+        return point;
+      }
+    return flexible_point(wall, a, b, p);
+  }
+
+  WallPoint Walls::flexible_point(const Wall &wall, Vec2 a, Vec2 b, Vec2 p) const
+  {
+    // The wall is the polyline through a + s_j t + u_j d, held flat from the
+    // end stations to the wall's ends. Its slopes are tiny (strain-sized), so
+    // the closest point lies on the piece over the particle's projection or
+    // on one of its two neighbours. Piece k spans stations k-1 and k; piece 0
+    // and piece n are the flat ends.
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    const Vec2 t{(b.x - a.x) / length, (b.y - a.y) / length};
+    const std::size_t n = wall.station.size();
+    const double s      = std::clamp((p.x - a.x) * t.x + (p.y - a.y) * t.y, 0.0, length);
+    const std::size_t k = std::upper_bound(wall.station.begin(), wall.station.end(), s) - wall.station.begin();
+    auto vertex         = [&](double along, double u) {
+      return Vec2{a.x + along * t.x + u * wall.direction.x, a.y + along * t.y + u * wall.direction.y};
+    };
+    WallPoint best;
+    double best_d2 = INFINITY;
+    for (std::size_t piece = k == 0 ? 0 : k - 1; piece <= std::min(k + 1, n); ++piece)
+      {
+        const std::uint32_t j0 = std::uint32_t(piece == 0 ? 0 : piece - 1);
+        const std::uint32_t j1 = std::uint32_t(piece == n ? n - 1 : piece);
+        const double s0 = piece == 0 ? 0.0 : wall.station[j0];
+        const double s1 = piece == n ? length : wall.station[j1];
+        const Vec2 q0 = vertex(s0, wall.shape_u[j0]), q1 = vertex(s1, wall.shape_u[j1]);
+        const double ex = q1.x - q0.x, ey = q1.y - q0.y, l2 = ex * ex + ey * ey;
+        const double lambda = l2 > 0 ? std::clamp(((p.x - q0.x) * ex + (p.y - q0.y) * ey) / l2, 0.0, 1.0) : 0.0;
+        const Vec2 at{q0.x + lambda * ex, q0.y + lambda * ey};
+        const double d2 = (p.x - at.x) * (p.x - at.x) + (p.y - at.y) * (p.y - at.y);
+        if (d2 < best_d2)
+          {
+            best_d2        = d2;
+            best.at        = at;
+            best.station[0] = j0, best.station[1] = j1;
+            best.weight[0] = j0 == j1 ? 1.0 : 1.0 - lambda;
+            best.weight[1] = j0 == j1 ? 0.0 : lambda;
+          }
+      }
+    const double v  = best.weight[0] * wall.shape_v[best.station[0]] + best.weight[1] * wall.shape_v[best.station[1]];
+    best.velocity   = {wall.velocity.x + v * wall.direction.x, wall.velocity.y + v * wall.direction.y};
+    return best;
+  }
+
   double Walls::moment(std::size_t id, Vec2 point) const
   {
     const Wall &w = walls_.at(id);
@@ -92,11 +185,9 @@ namespace kolsky::dem
     std::size_t old = 0;
     for (std::size_t w = 0; w < walls_.size(); ++w)
       {
-        Vec2 a, b;
-        segment(w, a, b);
         for (std::size_t q = 0; q < p.size(); ++q)
           {
-            const Vec2 cp   = closest_on_segment(a, b, {p.x[q], p.y[q]});
+            const Vec2 cp   = contact_point(w, {p.x[q], p.y[q]}).at;
             const double dx = p.x[q] - cp.x, dy = p.y[q] - cp.y;
             const double r  = p.radius[q] + reach;
             if (dx * dx + dy * dy >= r * r)
@@ -127,9 +218,9 @@ namespace kolsky::dem
   {
     Wall &wall            = walls_[wc_wall_[k]];
     const std::uint32_t q = wc_particle_[k];
-    Vec2 a, b;
-    segment(wc_wall_[k], a, b);
-    const Vec2 cp   = closest_on_segment(a, b, {p.x[q], p.y[q]});
+    const WallPoint point = contact_point(wc_wall_[k], {p.x[q], p.y[q]});
+    const Vec2 cp   = point.at;
+    const Vec2 vw   = point.velocity;
     const double dx = p.x[q] - cp.x, dy = p.y[q] - cp.y;
     const double r  = p.radius[q];
     const double d2 = dx * dx + dy * dy;
@@ -143,13 +234,13 @@ namespace kolsky::dem
       }
     const double d = std::sqrt(d2), nx = dx / d, ny = dy / d;
     const double g = d - r, dj = r + 0.5 * g;
-    const double vs = -(p.vx[q] - wall.velocity.x) * ny + (p.vy[q] - wall.velocity.y) * nx - p.omega[q] * dj;
+    const double vs = -(p.vx[q] - vw.x) * ny + (p.vy[q] - vw.y) * nx - p.omega[q] * dj;
     const double ks = kn / wall.spec.stiffness_ratio;
     double Fn       = linear_contact(kn, ks, wall.spec.friction, g, vs * dt, wc_fs_[k], slip_work);
     double Fs       = wc_fs_[k];
     if (viscous_damping > 0)
       {
-        const double vn = (p.vx[q] - wall.velocity.x) * nx + (p.vy[q] - wall.velocity.y) * ny;
+        const double vn = (p.vx[q] - vw.x) * nx + (p.vy[q] - vw.y) * ny;
         viscous_work += viscous_dashpots(2 * viscous_damping, p.mass[q], kn, ks, vn, vs, dt, Fn, Fs);
       }
     // force on the wall = +(Fn n + Fs s), on the particle the opposite
@@ -162,6 +253,12 @@ namespace kolsky::dem
     p.moment[q] += dj * Fs;
     wall.force.x += fwx;
     wall.force.y += fwy;
+    if (!wall.station.empty())
+      {
+        const double along = fwx * wall.direction.x + fwy * wall.direction.y;
+        wall.station_force[point.station[0]] += point.weight[0] * along;
+        wall.station_force[point.station[1]] += point.weight[1] * along;
+      }
     const double xc = p.x[q] - dj * nx, yc = p.y[q] - dj * ny;
     wall.moment_origin += xc * fwy - yc * fwx;
   }
@@ -175,6 +272,8 @@ namespace kolsky::dem
         force_old_[w]           = walls_[w].force;
         walls_[w].force         = {0, 0};
         walls_[w].moment_origin = 0;
+        walls_[w].station_force_old.swap(walls_[w].station_force);
+        std::fill(walls_[w].station_force.begin(), walls_[w].station_force.end(), 0.0);
       }
     for (std::size_t k = 0; k < wc_wall_.size(); ++k)
       contact_force(k, p, dt, thickness, viscous_damping, slip_work, viscous_work);
@@ -190,6 +289,11 @@ namespace kolsky::dem
         // work on the particles: the force on them is minus the force on the wall
         wall.work -= 0.5 * ((force_old_[w].x + wall.force.x) * ux + (force_old_[w].y + wall.force.y) * uy);
         wall.offset_at_forces = wall.offset;
+        // a flexible wall's bending, station by station
+        for (std::size_t j = 0; j < wall.station.size(); ++j)
+          wall.work -= 0.5 * (wall.station_force_old[j] + wall.station_force[j]) *
+                       (wall.shape_u[j] - wall.shape_u_at_forces[j]);
+        wall.shape_u_at_forces = wall.shape_u;
       }
   }
 
@@ -199,9 +303,7 @@ namespace kolsky::dem
       {
         const Wall &wall      = walls_[wc_wall_[k]];
         const std::uint32_t q = wc_particle_[k];
-        Vec2 a, b;
-        segment(wc_wall_[k], a, b);
-        const Vec2 cp  = closest_on_segment(a, b, {p.x[q], p.y[q]});
+        const Vec2 cp  = contact_point(wc_wall_[k], {p.x[q], p.y[q]}).at;
         const double g = std::hypot(p.x[q] - cp.x, p.y[q] - cp.y) - p.radius[q];
         if (g < 0)
           {

@@ -4,11 +4,13 @@
 // Each coupled bar end face is a flat rigid DEM wall. The wall's contact
 // force goes back into the bar at the same time level with the opposite
 // sign, through the face's shape functions (fem::FaceTrace) at the load
-// points (the contact centroid for the plane-stress strip; the line of
-// contact r in [0, t/2] for the axisymmetric bar; the end node for the rod),
-// and the wall moves with the same shape functions' interpolation of the face
-// at those points, so that the work through the interface is one product
-// seen from both sides.
+// points (the line of contact r in [0, t/2] for the axisymmetric bar; the end
+// node for the rod), and the wall moves with the same shape functions'
+// interpolation of the face at those points. The plane-stress strip's face,
+// which lies in the disc's plane, is a flexible wall instead: it follows the
+// face nodes, and the force each contact puts on it goes to the nodes beside
+// the contact with the same linear weights (dem::Walls::set_profile). Either
+// way the work through the interface is one product seen from both sides.
 
 #include <kolsky/coupling/specimen_coupling.h>
 #include <kolsky/dem/model.h>
@@ -61,6 +63,14 @@ namespace kolsky::coupling
     static double dem_momentum(const dem::Model &model);
 
   private:
+    /// A face that bends: the face nodes in ascending lateral order (the
+    /// wall's stations), their motion, and the last step's nodal forces.
+    struct FlexibleFace
+    {
+      std::vector<unsigned> node;
+      std::vector<double> u, v, last_u, last_force;
+    };
+    void make_flexible(std::size_t link);
     void push_faces();
     void pull_forces(double dt);
     double interface_stiffness(const FaceLink &link) const;
@@ -74,6 +84,7 @@ namespace kolsky::coupling
     std::vector<fem::Bar *> bars_; // distinct bars of the links, in link order (each stepped once)
     std::vector<InterfaceRecord> records_;
     std::vector<std::vector<std::pair<double, double>>> points_; // load points (lateral, weight) a link
+    std::vector<FlexibleFace> flexible_; // empty node lists for the flat faces
     std::vector<double> last_u_;
     std::vector<double> last_dem_work_;
     double time_ = 0;

@@ -104,6 +104,21 @@ namespace kolsky::dem
     /// defined (WallSpec a, b) [m], `velocity` its velocity [m/s]. The work
     /// done through the wall is integrated from its offset increments.
     void set_wall_state(std::size_t id, Vec2 offset, Vec2 velocity);
+    /// Makes an externally driven wall flexible (Walls::set_profile): a bar
+    /// face that bends, its stations the face's nodes.
+    void set_wall_profile(std::size_t id, std::vector<double> stations, Vec2 direction)
+    {
+      walls_.set_profile(id, std::move(stations), direction);
+    }
+    /// Displacements and velocities of a flexible wall at its stations, set
+    /// where set_wall_state would be.
+    void set_wall_profile_state(std::size_t id, const std::vector<double> &u, const std::vector<double> &v)
+    {
+      walls_.set_profile_state(id, u, v);
+    }
+    /// Force of the particles on a flexible wall at each station, along its
+    /// direction, at the last compute_forces [N].
+    const std::vector<double> &wall_profile_forces(std::size_t id) const { return walls_.profile_forces(id); }
     Vec2 wall_offset(std::size_t id) const { return walls_.offset(id); }
     Vec2 wall_velocity(std::size_t id) const { return walls_.velocity(id); }
     /// Total force the particles exert ON the wall at the last

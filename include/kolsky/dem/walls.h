@@ -1,9 +1,10 @@
 #pragma once
 
-// Rigid straight walls that translate (platens, bar faces) and their
-// particle contacts: the segments where the walls are, the candidate
-// particles within the skin, the contact forces (linear unbonded contacts
-// of contact_law.h), and the work each wall does. doc/model.md 2.3, 3.3.
+// Straight walls that translate (platens, bar faces), optionally flexible
+// (a bar face that bends), and their particle contacts: where the walls are,
+// the candidate particles within the skin, the contact forces (linear
+// unbonded contacts of contact_law.h), and the work each wall does.
+// doc/model.md 2.3, 3.3.
 
 #include <kolsky/dem/particles.h>
 
@@ -34,6 +35,16 @@ namespace kolsky::dem
   /// Closest point of segment a-b to p.
   Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p);
 
+  /// The point of a wall that a particle touches: where it is and how fast it
+  /// moves, and, on a flexible wall, the two stations whose linear weights
+  /// place it (weights summing to 1; one station past the end stations).
+  struct WallPoint
+  {
+    Vec2 at, velocity;
+    std::uint32_t station[2] = {0, 0};
+    double weight[2] = {0.0, 0.0};
+  };
+
   class Walls
   {
   public:
@@ -47,6 +58,25 @@ namespace kolsky::dem
     Vec2 force(std::size_t id) const { return walls_.at(id).force; }
     double moment(std::size_t id, Vec2 point) const;
     double work(std::size_t id) const { return walls_.at(id).work; }
+
+    /// Makes an externally driven wall flexible: beyond its rigid offset, its
+    /// points move along the unit vector `direction` by a piecewise-linear
+    /// function of the distance s from its end a, given at the ascending
+    /// `stations` (s in m, within the wall; the end stations' values hold out
+    /// to the wall's ends). The contacts' forces are lumped to the stations
+    /// with the same linear weights, so that the work the wall does is
+    /// sum_j F_j du_j, the product a deformable body behind it sees at its
+    /// own nodes (a bar face whose nodes are the stations).
+    void set_profile(std::size_t id, std::vector<double> stations, Vec2 direction);
+    bool flexible(std::size_t id) const { return !walls_.at(id).station.empty(); }
+    /// The flexible wall's displacements and velocities along its direction at
+    /// its stations [m, m/s], set after the drift and before compute_forces.
+    void set_profile_state(std::size_t id, const std::vector<double> &u, const std::vector<double> &v);
+    /// Force of the particles on the flexible wall lumped to each station,
+    /// along its direction, at the last compute_forces [N].
+    const std::vector<double> &profile_forces(std::size_t id) const { return walls_.at(id).station_force; }
+    /// The point of wall `id` a particle at p touches (the closest point).
+    WallPoint contact_point(std::size_t id, Vec2 p) const;
     std::size_t contact_count(std::size_t id) const;
 
     /// Moves the prescribed walls by dt times their velocity.
@@ -88,12 +118,16 @@ namespace kolsky::dem
       double moment_origin = 0; // sum of x_c x f about the origin
       double work = 0;
       double travel = 0;        // distance moved since the last find_candidates
+      // flexible walls (set_profile); empty for a rigid wall
+      Vec2 direction;
+      std::vector<double> station, shape_u, shape_v, shape_u_at_forces, station_force, station_force_old;
     };
     /// Where wall w is now (its definition translated by its offset).
     void segment(std::size_t w, Vec2 &a, Vec2 &b) const;
     void contact_force(std::size_t k, Particles &p, double dt, double thickness, double viscous_damping,
                        double &slip_work, double &viscous_work);
     void integrate_work();
+    WallPoint flexible_point(const Wall &wall, Vec2 a, Vec2 b, Vec2 p) const;
 
     std::vector<Wall> walls_;
     // particle-wall contacts, sorted by (wall, particle)

@@ -104,6 +104,49 @@ TEST(BarCoupling, TwoDimensionalBarsConserveMomentumToo)
     }
 }
 
+TEST(BarCoupling, AStripFaceBendsUnderContactsThatSlideAcrossIt)
+{
+  // An off-axis block that slides along a frictionless fem2d face while it
+  // presses it: its contacts cross the face's nodes, which a wall kept flat
+  // at the contacts' centroid follows in jumps. The flexible face meets each
+  // contact where the face is, so the work is one product on both sides and
+  // the energy of bar plus block is conserved.
+  Impact s(fem::BarModel::fem2d);
+  const dem::WallSpec face = s.model->wall_spec(s.wall);
+  s.model = test_specimens::bonded_block(s.v0, 0.012);
+  for (std::size_t p = 0; p < s.model->particles().size(); ++p)
+    s.model->particles().vy[p] = -20.0;
+  s.wall = s.model->add_wall(face);
+  coupling::BarSpecimenCoupling c(*s.model, {{s.bar.get(), 0, s.wall, "transmitted"}});
+  const double dt = 0.5 * c.stable_time_step();
+  s.bar->set_time_step(dt);
+  s.bar->initialize(0.0);
+  s.model->compute_forces();
+  s.model->reset_energy_account();
+  const double e0 = s.model->energies().initial_energy;
+  const double px0 = coupling::BarSpecimenCoupling::dem_momentum(*s.model);
+  double largest_force = 0;
+  for (int n = 0; n < 4000; ++n)
+    {
+      c.step(dt);
+      largest_force = std::max(largest_force, std::abs(c.interfaces()[0].force));
+    }
+  ASSERT_GT(largest_force, 100.0) << "the block never hit the bar";
+  const auto dem = s.model->energies();
+  const double dem_now = dem.kinetic_translational + dem.kinetic_rotational + dem.strain_linear + dem.strain_bond;
+  const auto bar = s.bar->energy();
+  const double dem_side = -c.interfaces()[0].work_dem_side;
+  ASSERT_GT(dem_side, 1e-3 * e0) << "the block gave the bar no energy";
+  // The interface's work, seen by the wall, by the coupling and by the bar.
+  EXPECT_NEAR(c.interfaces()[0].work_bar_side, dem_side, 1e-12 * e0);
+  EXPECT_NEAR(bar.external_work, dem_side, 1e-9 * e0);
+  // Energy and momentum of the whole, to the explicit step's O(dt^2).
+  EXPECT_NEAR(dem_now + bar.total(), e0, 1e-4 * e0);
+  const double px = coupling::BarSpecimenCoupling::dem_momentum(*s.model) +
+                    coupling::BarSpecimenCoupling::bar_momentum(*s.bar);
+  EXPECT_NEAR(px, px0, 1e-12 * std::abs(px0));
+}
+
 TEST(BarCoupling, RefusesAStepAboveTheCoupledLimit)
 {
   Impact s;
