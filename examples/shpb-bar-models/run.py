@@ -40,9 +40,8 @@ CASES = {
     'particles-linear': ('the particle bars with bonds alone (Contact modulus = 0): 210 GPa and 5189 m/s both ways, '
                          'a linear bar', PARTICLE_JOB, both('Contact modulus=0')),
     'fem1d-strip': ('fem1d, steel 210 GPa, strip (A = d t)', FE_JOB, STRIP),
-    'fem2d-strip': ('fem2d plane-stress strip, steel 210 GPa, nu 0.3; its DEM energy residual passes the default '
-                    'guard (5 % of the input), so the guard is lifted and the residual reported', FE_JOB,
-                    STRIP + both('Model=fem2d') + ['Integration/Energy growth limit=1']),
+    'fem2d-strip': ('fem2d plane-stress strip, steel 210 GPa, nu 0.3, its faces flexible walls through their nodes',
+                    FE_JOB, STRIP + both('Model=fem2d')),
     'axisymmetric': ('axisymmetric round bar, steel 210 GPa, nu 0.3 (A = pi d^2/4: no strip form)', FE_JOB,
                      both('Model=axisymmetric')),
     'fem1d-420GPa-strip': ('fem1d of the particle bars\' compressive modulus (420 GPa, 7800 kg/m^3, 7338 m/s), '
@@ -149,7 +148,7 @@ def plot(out, cases):
             force = d['force_incident_face'][:] + d['force_transmitted_face'][:]
         ax.plot(t * 1e6, force / (np.pi * DISC_DIAMETER * DISC_THICKNESS) / 1e6, label=name)
     ax.axhline(29.5, color='k', ls=':', lw=0.8, label='paper 29.5 MPa')
-    ax.set_ylim(-1, 35)  # a run that blows up (fem2d-strip here) leaves the axis
+    ax.set_ylim(-1, 35)  # a run that blows up leaves the axis
     ax.set_xlabel('time from the incident front at the face [us]')
     ax.set_ylabel('faces\' stress (F_in + F_out) / (pi D t) [MPa]')
     ax.legend(fontsize=8)
