@@ -6,18 +6,41 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace kolsky::analysis
 {
   namespace
   {
+    struct LeastSquares
+    {
+      Eigen::VectorXd p;   // the parameters at the optimum
+      Eigen::MatrixXd J;   // the residuals' Jacobian there
+      double cost = 0;     // sum of squared residuals
+      bool converged = false;
+    };
+
+    template <typename Model>
+    Eigen::MatrixXd jacobian(const Model &residuals, const Eigen::VectorXd &p, const Eigen::VectorXd &r)
+    {
+      Eigen::MatrixXd J(r.size(), p.size());
+      for (Eigen::Index k = 0; k < p.size(); ++k)
+        {
+          Eigen::VectorXd q = p;
+          const double h = 1e-7 * std::max(1.0, std::abs(p[k]));
+          q[k] += h;
+          J.col(k) = (residuals(q) - r) / h;
+        }
+      return J;
+    }
+
     /// Levenberg-Marquardt for a few parameters: minimises
     /// sum_i (model(x_i, p) - y_i)^2 with forward-difference Jacobians.
     template <typename Model>
-    std::pair<Eigen::VectorXd, double> levenberg_marquardt(const Model &model, Eigen::VectorXd p,
-                                                           const std::vector<double> &x, const std::vector<double> &y)
+    LeastSquares levenberg_marquardt(const Model &model, Eigen::VectorXd p, const std::vector<double> &x,
+                                     const std::vector<double> &y)
     {
-      const Eigen::Index m = Eigen::Index(x.size()), np = p.size();
+      const Eigen::Index m = Eigen::Index(x.size());
       auto residuals = [&](const Eigen::VectorXd &q) {
         Eigen::VectorXd r(m);
         for (Eigen::Index i = 0; i < m; ++i)
@@ -26,16 +49,10 @@ namespace kolsky::analysis
       };
       Eigen::VectorXd r = residuals(p);
       double cost = r.squaredNorm(), lambda = 1e-3;
-      for (unsigned it = 0; it < 500; ++it)
+      bool converged = false;
+      for (unsigned it = 0; it < 500 && !converged; ++it)
         {
-          Eigen::MatrixXd J(m, np);
-          for (Eigen::Index k = 0; k < np; ++k)
-            {
-              Eigen::VectorXd q = p;
-              const double h = 1e-7 * std::max(1.0, std::abs(p[k]));
-              q[k] += h;
-              J.col(k) = (residuals(q) - r) / h;
-            }
+          const Eigen::MatrixXd J = jacobian(residuals, p, r);
           const Eigen::MatrixXd A = J.transpose() * J;
           const Eigen::VectorXd g = J.transpose() * r;
           bool improved = false;
@@ -49,18 +66,77 @@ namespace kolsky::analysis
               const double cq = rq.squaredNorm();
               if (std::isfinite(cq) && cq < cost)
                 {
-                  const bool converged = cost - cq < 1e-15 * cost || step.norm() < 1e-12 * (1 + p.norm());
+                  converged = cost - cq < 1e-15 * cost || step.norm() < 1e-12 * (1 + p.norm());
                   p = q, r = rq, cost = cq, lambda = std::max(lambda / 10, 1e-12), improved = true;
-                  if (converged)
-                    return {p, std::sqrt(cost / double(m))};
                 }
               else
                 lambda *= 10;
             }
+          // No step lowers the cost: the optimum, up to the Jacobian's accuracy.
           if (!improved)
-            break;
+            converged = true;
         }
-      return {p, std::sqrt(cost / double(m))};
+      return {p, jacobian(residuals, p, r), cost, converged || cost == 0};
+    }
+
+    /// The standard errors of the fitted parameters q (delta method: `scale`
+    /// holds d(parameter)/dq for each) and what the data cannot support.
+    /// `names` name the parameters in the caveat.
+    std::vector<double> assess(const LeastSquares &fit, const std::vector<double> &value,
+                               const std::vector<double> &scale, const std::vector<std::string> &names,
+                               const char *what, FitQuality &quality)
+    {
+      const Eigen::Index m = fit.J.rows(), np = fit.J.cols();
+      quality.points = std::size_t(m);
+      quality.degrees_of_freedom = std::size_t(std::max<Eigen::Index>(0, m - np));
+      quality.rms_residual = std::sqrt(fit.cost / double(m));
+      quality.converged = fit.converged;
+      std::vector<double> error(np, NAN);
+      if (!fit.converged)
+        {
+          quality.caveat = std::string(what) + ": the least-squares search did not converge in 500 iterations";
+          return error;
+        }
+      // Column scaling makes the rank test independent of the parameters' units.
+      Eigen::VectorXd norm = fit.J.colwise().norm().transpose();
+      if ((norm.array() == 0).any())
+        {
+          for (Eigen::Index k = 0; k < np; ++k)
+            if (norm[k] == 0)
+              quality.caveat = std::string(what) + ": the data do not depend on " + names[k] +
+                               "; it is not determined (give data over a wider range)";
+          return error;
+        }
+      const Eigen::MatrixXd Js = fit.J * norm.cwiseInverse().asDiagonal();
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinV);
+      const auto &sv = svd.singularValues();
+      if (sv[np - 1] <= 1e-8 * sv[0])
+        {
+          quality.caveat = std::string(what) + ": the data cannot tell its parameters apart (their effects on the "
+                           "fitted curve are the same within round-off); give data over a wider range";
+          return error;
+        }
+      if (quality.degrees_of_freedom == 0)
+        {
+          quality.caveat = std::string(what) + ": " + std::to_string(m) + " points fit its " + std::to_string(np) +
+                           " parameters exactly, so no uncertainty can be given; add points";
+          return error;
+        }
+      const double s2 = fit.cost / double(quality.degrees_of_freedom);
+      const Eigen::MatrixXd V = svd.matrixV();
+      for (Eigen::Index k = 0; k < np; ++k)
+        {
+          double variance = 0; // of the scaled parameter: sum_j (V_kj / sv_j)^2
+          for (Eigen::Index j = 0; j < np; ++j)
+            variance += (V(k, j) / sv[j]) * (V(k, j) / sv[j]);
+          error[k] = std::abs(scale[k]) * std::sqrt(s2 * variance) / norm[k];
+        }
+      for (Eigen::Index k = 0; k < np && quality.caveat.empty(); ++k)
+        if (!(error[k] < std::abs(value[k])))
+          quality.caveat = std::string(what) + ": " + names[k] + " is not determined by the data (" +
+                           std::to_string(value[k]) + " with a standard error of " + std::to_string(error[k]) +
+                           "); give more points or a wider range";
+      return error;
     }
 
     void check_sizes(const std::vector<double> &x, const std::vector<double> &y, std::size_t minimum, const char *what)
@@ -132,8 +208,13 @@ namespace kolsky::analysis
     };
     Eigen::VectorXd p(2);
     p << std::log(a0), std::log(b0);
-    const auto [q, rms] = levenberg_marquardt(model, p, ft, fo);
-    return WeibullFit{std::exp(q[0]), std::exp(q[1]), rms};
+    const LeastSquares ls = levenberg_marquardt(model, p, ft, fo);
+    WeibullFit fit;
+    fit.a = std::exp(ls.p[0]), fit.b = std::exp(ls.p[1]);
+    const auto error = assess(ls, {fit.a, fit.b}, {fit.a, fit.b}, {"a", "b"}, "Weibull damage fit", fit.quality);
+    fit.a_error = error[0], fit.b_error = error[1];
+    fit.rms_residual = fit.quality.rms_residual;
+    return fit;
   }
 
   double DifFit::evaluate(double rate) const
@@ -161,8 +242,14 @@ namespace kolsky::analysis
     auto model = [](double x, const Eigen::VectorXd &q) { return 1 + std::pow(x / std::exp(q[0]), q[1]); };
     Eigen::VectorXd p(2);
     p << std::log(rate0), alpha0;
-    const auto [q, rms] = levenberg_marquardt(model, p, strain_rate, dif);
-    return DifFit{std::exp(q[0]), q[1], rms};
+    const LeastSquares ls = levenberg_marquardt(model, p, strain_rate, dif);
+    DifFit fit;
+    fit.reference_rate = std::exp(ls.p[0]), fit.alpha = ls.p[1];
+    const auto error = assess(ls, {fit.reference_rate, fit.alpha}, {fit.reference_rate, 1.0},
+                              {"the reference rate", "alpha"}, "DIF law fit", fit.quality);
+    fit.reference_rate_error = error[0], fit.alpha_error = error[1];
+    fit.rms_residual = fit.quality.rms_residual;
+    return fit;
   }
 
   double FragmentSizeFit::evaluate(double rate) const
@@ -173,6 +260,15 @@ namespace kolsky::analysis
   FragmentSizeFit fit_fragment_size_law(const std::vector<double> &strain_rate, const std::vector<double> &d50)
   {
     check_sizes(strain_rate, d50, 3, "fragment size law fit");
+    {
+      std::vector<double> distinct = strain_rate;
+      std::sort(distinct.begin(), distinct.end());
+      if (std::unique(distinct.begin(), distinct.end()) - distinct.begin() < 3)
+        throw std::invalid_argument("fragment size law fit: needs three distinct strain rates");
+      for (const double d : d50)
+        if (!(d > 0))
+          throw std::invalid_argument("fragment size law fit: every d50 must be positive");
+    }
     // 1/d50 = a + b rate^c: for a trial c this is linear in (a, b); the best
     // c on a coarse scan starts the joint fit.
     double best_cost = INFINITY, a0 = 0, b0 = 0, c0 = 1;
@@ -199,7 +295,13 @@ namespace kolsky::analysis
     auto model = [](double x, const Eigen::VectorXd &q) { return 1 / (q[0] + q[1] * std::pow(x, q[2])); };
     Eigen::VectorXd p(3);
     p << a0, b0, c0;
-    const auto [q, rms] = levenberg_marquardt(model, p, strain_rate, d50);
-    return FragmentSizeFit{q[0], q[1], q[2], rms};
+    const LeastSquares ls = levenberg_marquardt(model, p, strain_rate, d50);
+    FragmentSizeFit fit;
+    fit.a = ls.p[0], fit.b = ls.p[1], fit.c = ls.p[2];
+    const auto error =
+      assess(ls, {fit.a, fit.b, fit.c}, {1.0, 1.0, 1.0}, {"a", "b", "c"}, "fragment size law fit", fit.quality);
+    fit.a_error = error[0], fit.b_error = error[1], fit.c_error = error[2];
+    fit.rms_residual = fit.quality.rms_residual;
+    return fit;
   }
 } // namespace kolsky::analysis

@@ -98,6 +98,13 @@ namespace kolsky::scenes
           S.set("damage.weibull_a_s", fit.a);
           S.set("damage.weibull_b", fit.b);
           S.set("damage.weibull_rms", fit.rms_residual);
+          if (fit.quality.supported())
+            {
+              S.set("damage.weibull_a_error_s", fit.a_error);
+              S.set("damage.weibull_b_error", fit.b_error);
+            }
+          else
+            S.set("damage.weibull_fit", fit.quality.caveat);
         }
       catch (const std::invalid_argument &failure)
         {

@@ -1,11 +1,30 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace kolsky::analysis
 {
+  /// How well a least-squares fit's data determine its parameters. The
+  /// standard errors are the diagonal of s^2 (J^T J)^-1 at the optimum
+  /// (s^2 = the residual sum of squares over the degrees of freedom), carried
+  /// to each parameter's own scale to first order; they treat the residuals
+  /// as independent, which understates them for a finely sampled curve such
+  /// as a damage history, whose neighbouring points are not.
+  struct FitQuality
+  {
+    std::size_t points = 0;             ///< data points the fit used
+    std::size_t degrees_of_freedom = 0; ///< points minus parameters
+    double rms_residual = 0;
+    bool converged = false;
+    /// Empty when the data determine every parameter; otherwise one
+    /// sentence saying what they cannot support and what would help.
+    std::string caveat;
+    bool supported() const { return caveat.empty(); }
+  };
+
   /// Damage omega(t) = sum over cracks so far of r_i l_i / sum over all cracks
   /// (paper eq. 13), evaluated at the given times. Crack times need not be
   /// sorted.
@@ -18,6 +37,8 @@ namespace kolsky::analysis
     double a = 0; // s
     double b = 0; // 1
     double rms_residual = 0;
+    double a_error = 0, b_error = 0; ///< standard errors, s and 1
+    FitQuality quality;
     double evaluate(double t) const;
   };
   /// Least squares in omega (Levenberg-Marquardt), started from the
@@ -32,9 +53,13 @@ namespace kolsky::analysis
     double reference_rate = 0; // rate0, 1/s
     double alpha = 0;
     double rms_residual = 0;
+    double reference_rate_error = 0, alpha_error = 0; ///< standard errors, 1/s and 1
+    FitQuality quality;
     double evaluate(double rate) const;
   };
   /// Least squares in DIF (Levenberg-Marquardt) from the log-linear start.
+  /// Throws std::invalid_argument with fewer than two points of DIF > 1;
+  /// two points fit exactly and give no uncertainty (quality.caveat).
   DifFit fit_dif_law(const std::vector<double> &strain_rate, const std::vector<double> &dif);
 
   /// d50 = 1 / (a + b rate^c) (doc/model.md 4).
@@ -42,8 +67,12 @@ namespace kolsky::analysis
   {
     double a = 0, b = 0, c = 0;
     double rms_residual = 0;
+    double a_error = 0, b_error = 0, c_error = 0; ///< standard errors, in the units of a, b, c
+    FitQuality quality;
     double evaluate(double rate) const;
   };
+  /// Least squares in d50; throws std::invalid_argument with fewer than three
+  /// points or fewer than three distinct rates.
   FragmentSizeFit fit_fragment_size_law(const std::vector<double> &strain_rate, const std::vector<double> &d50);
 
 } // namespace kolsky::analysis

@@ -45,6 +45,77 @@ TEST(Fits, FragmentSizeLawRecoversItsParameters)
   EXPECT_NEAR(fit.c, truth.c, 1e-3 * truth.c);
 }
 
+TEST(Fits, DifLawStandardErrorsAreTheSpreadOverNoise)
+{
+  // The reported standard errors against the scatter of the estimates over
+  // 400 draws of the noise: the independent measure of the uncertainty.
+  const DifFit truth{5.0, 0.78};
+  const std::vector<double> rate{1.0, 3.0, 5.7, 9.0, 12.5, 20.0, 41.0};
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0, 0.05);
+  double sum_alpha = 0, sum2_alpha = 0, sum_rate = 0, sum2_rate = 0, error_alpha = 0, error_rate = 0;
+  int covered = 0;
+  const int draws = 400;
+  for (int n = 0; n < draws; ++n)
+    {
+      std::vector<double> dif;
+      for (const double r : rate)
+        dif.push_back(truth.evaluate(r) + noise(rng));
+      const auto fit = fit_dif_law(rate, dif);
+      ASSERT_TRUE(fit.quality.supported()) << fit.quality.caveat;
+      EXPECT_EQ(fit.quality.degrees_of_freedom, rate.size() - 2);
+      sum_alpha += fit.alpha, sum2_alpha += fit.alpha * fit.alpha, error_alpha += fit.alpha_error;
+      sum_rate += fit.reference_rate, sum2_rate += fit.reference_rate * fit.reference_rate;
+      error_rate += fit.reference_rate_error;
+      covered += std::abs(fit.alpha - truth.alpha) < 2 * fit.alpha_error;
+    }
+  const double spread_alpha = std::sqrt(sum2_alpha / draws - std::pow(sum_alpha / draws, 2));
+  const double spread_rate = std::sqrt(sum2_rate / draws - std::pow(sum_rate / draws, 2));
+  EXPECT_NEAR(error_alpha / draws / spread_alpha, 1.0, 0.25);
+  EXPECT_NEAR(error_rate / draws / spread_rate, 1.0, 0.25);
+  EXPECT_NEAR(sum_alpha / draws, truth.alpha, 3 * spread_alpha / std::sqrt(draws) + 0.01);
+  // two standard errors hold the truth about 95 % of the time (t with 5 dof: 89 %)
+  EXPECT_GT(covered, 0.82 * draws);
+}
+
+TEST(Fits, FragmentSizeLawErrorsHoldTheTruth)
+{
+  const FragmentSizeFit truth{0.009, 0.002, 1.3};
+  std::vector<double> rate, d50;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.01);
+  for (double r : {0.5, 2.0, 5.7, 9.0, 12.5, 20.0, 30.0, 41.0})
+    rate.push_back(r), d50.push_back(truth.evaluate(r) * (1 + noise(rng)));
+  const auto fit = fit_fragment_size_law(rate, d50);
+  ASSERT_TRUE(fit.quality.supported()) << fit.quality.caveat;
+  EXPECT_GT(fit.c_error, 0.0);
+  EXPECT_NEAR(fit.a, truth.a, 3 * fit.a_error);
+  EXPECT_NEAR(fit.b, truth.b, 3 * fit.b_error);
+  EXPECT_NEAR(fit.c, truth.c, 3 * fit.c_error);
+}
+
+TEST(Fits, SayWhenTheDataCannotSupportThem)
+{
+  // two rates fit DIF's two parameters exactly: no uncertainty
+  const DifFit truth{5.0, 0.78};
+  auto exact = fit_dif_law({5.7, 41.0}, {truth.evaluate(5.7), truth.evaluate(41.0)});
+  EXPECT_NEAR(exact.alpha, 0.78, 1e-6);
+  EXPECT_FALSE(exact.quality.supported());
+  EXPECT_NE(exact.quality.caveat.find("exactly"), std::string::npos) << exact.quality.caveat;
+  EXPECT_TRUE(std::isnan(exact.alpha_error));
+  // one rate cannot tell the reference rate from alpha
+  auto one_rate = fit_dif_law({9.0, 9.0, 9.0, 9.0}, {2.1, 2.2, 2.15, 2.18});
+  EXPECT_FALSE(one_rate.quality.supported());
+  EXPECT_NE(one_rate.quality.caveat.find("tell its parameters apart"), std::string::npos) << one_rate.quality.caveat;
+  // pure noise about DIF = 1.1 over rates: alpha is not determined
+  auto flat = fit_dif_law({5.0, 9.0, 12.5, 24.0, 41.0}, {1.12, 1.08, 1.11, 1.09, 1.10});
+  EXPECT_FALSE(flat.quality.supported()) << flat.alpha << " +- " << flat.alpha_error;
+  // too little to fit at all
+  EXPECT_THROW(fit_dif_law({5.0, 9.0}, {0.9, 1.0}), std::invalid_argument);
+  EXPECT_THROW(fit_fragment_size_law({5.0, 5.0, 9.0}, {1.0, 2.0, 3.0}), std::invalid_argument);
+  EXPECT_THROW(fit_weibull_damage({1.0, 2.0, 3.0}, {0.0, 0.0, 1.0}), std::invalid_argument);
+}
+
 TEST(Fits, DamageCurveIsTheWeightedCrackFraction)
 {
   const auto w = damage_curve({3, 1, 2}, {1, 1, 2}, {1, 1, 1}, {0, 1, 2, 2.5, 3, 4});
