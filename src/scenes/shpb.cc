@@ -3,6 +3,7 @@
 #include <kolsky/analysis/crack_pattern.h>
 #include <kolsky/analysis/disc_elasticity.h>
 #include <kolsky/analysis/equilibrium.h>
+#include <kolsky/analysis/failure_stages.h>
 #include <kolsky/analysis/fits.h>
 #include <kolsky/analysis/fragments.h>
 #include <kolsky/analysis/three_wave_io.h>
@@ -253,6 +254,7 @@ namespace kolsky::scenes
       void run_phases();
       void analyse_waves();
       void analyse_specimen();
+      void report_failure_stages(const CrackReport &cracks);
       void report() const;
 
     private:
@@ -806,7 +808,40 @@ namespace kolsky::scenes
                                                             t_wake_ - t_arrival_, s_.specimen_time, s_.dem_interval);
       report_specimen_gauges(crack_report);
       report_elasticity(crack_report);
+      report_failure_stages(crack_report);
       output_seconds_ += seconds_since(t0);
+    }
+
+    /// The paper's five stage points (doc/model.md 4) from the crack times
+    /// and the three-wave stress, both on the clock of the front's arrival;
+    /// the crack rate they are read from goes to run.h5.
+    void ShpbRun::report_failure_stages(const CrackReport &cracks)
+    {
+      const analysis::FailureStageRule rule;
+      const auto stages = analysis::find_failure_stages(cracks.times, waves_.time, waves_.tensile_stress, rule);
+      S.set("stages.rule", "A: 1 % of the cracks; B: crack rate up through 20 % of its peak; C: its peak; D: down "
+                           "through 50 % after it; E: stress down through 10 % of its peak after it; rate in 2 us "
+                           "windows");
+      const std::pair<const char *, double> points[] = {{"stages.a_initiation_s", stages.initiation},
+                                                        {"stages.b_propagation_s", stages.propagation},
+                                                        {"stages.c_coalescence_s", stages.coalescence},
+                                                        {"stages.d_branching_s", stages.branching},
+                                                        {"stages.e_crushing_s", stages.crushing}};
+      for (const auto &[key, value] : points)
+        if (std::isfinite(value))
+          S.set(key, value);
+      if (std::isfinite(stages.peak_crack_rate))
+        S.set("stages.peak_crack_rate_per_s", stages.peak_crack_rate);
+      if (!stages.missing.empty())
+        S.set("stages.missing", stages.missing);
+      if (cracks.times.empty())
+        return;
+      std::vector<double> sorted = cracks.times, times;
+      std::sort(sorted.begin(), sorted.end());
+      for (double t = sorted.front(); t <= sorted.back(); t += 0.25 * rule.rate_window)
+        times.push_back(t);
+      ctx_.results.write_vector("/dem/crack_rate/time", times, "s");
+      ctx_.results.write_vector("/dem/crack_rate/rate", analysis::crack_rate(sorted, times, rule.rate_window), "1/s");
     }
 
     /// Work and impulse each bar face passed into the specimen, as the bar's
