@@ -1,3 +1,4 @@
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/coupling/bar_coupling.h>
 
@@ -270,5 +271,31 @@ namespace kolsky::coupling
     for (std::size_t i = 0; i < p.size(); ++i)
       sum += p.mass[i] * p.vx[i];
     return sum;
+  }
+
+  void BarSpecimenCoupling::save_state(core::BinaryWriter &out) const
+  {
+    out.vec(records_), out.vec(last_u_), out.vec(last_dem_work_), out.pod(time_), out.pod(forces_started_);
+    for (const auto &points : points_)
+      {
+        std::vector<double> flat;
+        for (const auto &[lateral, weight] : points)
+          flat.push_back(lateral), flat.push_back(weight);
+        out.vec(flat);
+      }
+  }
+
+  void BarSpecimenCoupling::restore_state(core::BinaryReader &in)
+  {
+    in.vec_of_size(records_), in.vec_of_size(last_u_), in.vec_of_size(last_dem_work_);
+    in.pod(time_), in.pod(forces_started_);
+    for (auto &points : points_)
+      {
+        std::vector<double> flat;
+        in.vec(flat);
+        points.clear();
+        for (std::size_t k = 0; k + 1 < flat.size(); k += 2)
+          points.emplace_back(flat[k], flat[k + 1]);
+      }
   }
 } // namespace kolsky::coupling

@@ -1,3 +1,4 @@
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/coupling/particle_bar_coupling.h>
 
@@ -250,5 +251,73 @@ namespace kolsky::coupling
     if (!(dt > 0) || dt > l.dt)
       throw core::InputError("time step " + core::message_number(dt) + " s is above the coupled stable step " +
                              core::message_number(l.dt) + " s, limited by " + l.what);
+  }
+
+  namespace
+  {
+    // std::pair is not trivially copyable: its halves are written one by one.
+    template <class T>
+    void put(core::BinaryWriter &out, const T &v)
+    {
+      out.pod(v);
+    }
+    template <class A, class B>
+    void put(core::BinaryWriter &out, const std::pair<A, B> &v)
+    {
+      out.pod(v.first), out.pod(v.second);
+    }
+    template <class T>
+    void get(core::BinaryReader &in, T &v)
+    {
+      in.pod(v);
+    }
+    template <class A, class B>
+    void get(core::BinaryReader &in, std::pair<A, B> &v)
+    {
+      in.pod(v.first), in.pod(v.second);
+    }
+
+    template <class K, class V>
+    void write_map(core::BinaryWriter &out, const std::map<K, V> &m)
+    {
+      out.pod(std::uint64_t(m.size()));
+      for (const auto &[key, value] : m)
+        put(out, key), out.pod(value);
+    }
+
+    template <class K, class V>
+    void read_map(core::BinaryReader &in, std::map<K, V> &m)
+    {
+      std::uint64_t n = 0;
+      in.pod(n);
+      m.clear();
+      for (std::uint64_t k = 0; k < n; ++k)
+        {
+          K key{};
+          V value{};
+          get(in, key), in.pod(value);
+          m.emplace_hint(m.end(), key, value);
+        }
+    }
+  } // namespace
+
+  void ParticleBarSpecimenCoupling::save_state(core::BinaryWriter &out) const
+  {
+    out.vec(records_), out.pod(time_);
+    for (const LinkState &st : links_state_)
+      {
+        write_map(out, st.pairs), write_map(out, st.last_on_dem), write_map(out, st.last_on_bar);
+        out.pod(st.slip);
+      }
+  }
+
+  void ParticleBarSpecimenCoupling::restore_state(core::BinaryReader &in)
+  {
+    in.vec_of_size(records_), in.pod(time_);
+    for (LinkState &st : links_state_)
+      {
+        read_map(in, st.pairs), read_map(in, st.last_on_dem), read_map(in, st.last_on_bar);
+        in.pod(st.slip);
+      }
   }
 } // namespace kolsky::coupling

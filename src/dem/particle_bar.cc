@@ -1,3 +1,4 @@
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/contact_law.h>
 #include <kolsky/dem/particle_bar.h>
@@ -690,5 +691,35 @@ namespace kolsky::dem
   {
     return 6 * sizeof(double) * particle_count() + end_.size() * 12 * sizeof(double) * layout_.rows +
            drifted_.capacity();
+  }
+
+  void ParticleBar::save_state(core::BinaryWriter &out) const
+  {
+    for (const std::vector<double> *x : {&ux_, &uy_, &th_, &vx_, &vy_, &om_})
+      out.vec(*x);
+    for (const EndColumn &e : end_)
+      {
+        for (const std::vector<double> *x :
+             {&e.fx, &e.fy, &e.m, &e.last_fx, &e.last_fy, &e.last_m, &e.dash_fx, &e.dash_fy, &e.vx, &e.vy})
+          out.vec(*x);
+        out.pod(e.work), out.pod(e.absorbed);
+      }
+    out.pod(dt_), out.pod(time_), out.pod(started_), out.pod(steps_), out.pod(particle_steps_);
+    out.pod(reach_[0]), out.pod(reach_[1]), out.pod(active_columns_);
+  }
+
+  void ParticleBar::restore_state(core::BinaryReader &in)
+  {
+    for (std::vector<double> *x : {&ux_, &uy_, &th_, &vx_, &vy_, &om_})
+      in.vec_of_size(*x);
+    for (EndColumn &e : end_)
+      {
+        for (std::vector<double> *x :
+             {&e.fx, &e.fy, &e.m, &e.last_fx, &e.last_fy, &e.last_m, &e.dash_fx, &e.dash_fy, &e.vx, &e.vy})
+          in.vec_of_size(*x);
+        in.pod(e.work), in.pod(e.absorbed);
+      }
+    in.pod(dt_), in.pod(time_), in.pod(started_), in.pod(steps_), in.pod(particle_steps_);
+    in.pod(reach_[0]), in.pod(reach_[1]), in.pod(active_columns_);
   }
 } // namespace kolsky::dem

@@ -3,8 +3,10 @@
 
 #include "bar_discretisation.h"
 
+#include <kolsky/core/binary_record.h>
 #include <kolsky/fem/sums.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace kolsky::fem
@@ -298,5 +300,50 @@ namespace kolsky::fem
           c += ku[i] * ku[i] / mesh_->mass[i];
       }
     return sum - dt_ * dt_ / 8.0 * c;
+  }
+
+  // ----------------------------------------------------------- checkpoints
+  namespace
+  {
+    void write_vector(core::BinaryWriter &out, const Vector<double> &x)
+    {
+      out.vec(std::vector<double>(x.begin(), x.end()));
+    }
+
+    void read_vector(core::BinaryReader &in, Vector<double> &x)
+    {
+      std::vector<double> values(x.size());
+      in.vec_of_size(values);
+      std::copy(values.begin(), values.end(), x.begin());
+    }
+  } // namespace
+
+  void Bar::save_state(core::BinaryWriter &out) const
+  {
+    const BarState &s = *state_;
+    for (const Vector<double> *x : {&s.u, &s.v, &s.a, &s.f, &s.ku})
+      write_vector(out, *x);
+    for (const BarState::FaceLoad &face : s.faces)
+      {
+        out.vec(face.pending), out.pod(face.applied_total), out.vec(face.du_axial), out.vec(face.du_lateral);
+        out.vec(face.fext_prev), out.vec(face.fd_axial_prev), out.vec(face.fd_lateral_prev);
+      }
+    out.pod(s.forces_fresh), out.pod(s.dashpot_work), out.pod(s.external_work);
+    out.pod(dt_), out.pod(time_);
+  }
+
+  void Bar::restore_state(core::BinaryReader &in)
+  {
+    BarState &s = *state_;
+    for (Vector<double> *x : {&s.u, &s.v, &s.a, &s.f, &s.ku})
+      read_vector(in, *x);
+    for (BarState::FaceLoad &face : s.faces)
+      {
+        in.vec_of_size(face.pending), in.pod(face.applied_total), in.vec_of_size(face.du_axial);
+        in.vec_of_size(face.du_lateral), in.vec_of_size(face.fext_prev), in.vec_of_size(face.fd_axial_prev);
+        in.vec_of_size(face.fd_lateral_prev);
+      }
+    in.pod(s.forces_fresh), in.pod(s.dashpot_work), in.pod(s.external_work);
+    in.pod(dt_), in.pod(time_);
   }
 } // namespace kolsky::fem

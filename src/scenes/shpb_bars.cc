@@ -1,3 +1,4 @@
+#include <kolsky/core/binary_record.h>
 #include <kolsky/dem/particle_bar.h>
 #include <kolsky/io/vtu.h>
 #include <kolsky/scenes/shpb_bars.h>
@@ -42,6 +43,8 @@ namespace kolsky::scenes
       }
       void write_snapshot(const std::string &path, double x0, double t) const override;
       fem::Bar *fe_bar() override { return &bar_; }
+      void save_state(core::BinaryWriter &out) const override { bar_.save_state(out); }
+      void restore_state(core::BinaryReader &in) override { bar_.restore_state(in); }
 
     private:
       fem::Bar bar_;
@@ -109,6 +112,8 @@ namespace kolsky::scenes
       void report(io::Summary &S, const std::string &key) const override;
       void write_snapshot(const std::string &path, double x0, double t) const override;
       dem::ParticleBar *particle_bar() override { return &bar_; }
+      void save_state(core::BinaryWriter &out) const override { bar_.save_state(out); }
+      void restore_state(core::BinaryReader &in) override { bar_.restore_state(in); }
 
     private:
       dem::ParticleBar bar_;

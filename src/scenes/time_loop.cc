@@ -1,6 +1,8 @@
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/scenes/time_loop.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -70,6 +72,24 @@ namespace kolsky::scenes
       columns_.resize(values.size());
     previous_ = values;
     previous_t_ = t;
+  }
+
+  void UniformSampler::save_state(core::BinaryWriter &out) const
+  {
+    out.pod(next_), out.pod(previous_t_), out.vec(previous_), out.vec(times_);
+    out.pod(std::uint64_t(columns_.size()));
+    for (const std::vector<double> &c : columns_)
+      out.vec(c);
+  }
+
+  void UniformSampler::restore_state(core::BinaryReader &in)
+  {
+    in.pod(next_), in.pod(previous_t_), in.vec(previous_), in.vec(times_);
+    std::uint64_t n = 0;
+    in.pod(n);
+    columns_.assign(std::size_t(std::min<std::uint64_t>(n, previous_.size())), {});
+    for (std::vector<double> &c : columns_)
+      in.vec(c);
   }
 
   Sampler every_interval(double first, double interval, std::function<void(double)> record,

@@ -70,6 +70,18 @@ namespace kolsky::core
       const std::uint64_t n = length(1);
       s.assign(take(n), n);
     }
+    /// Reads an array into `v`, which the reader's caller has sized as this
+    /// run's (a state restored into parts built again); InputError when the
+    /// bytes hold another length.
+    template <class T>
+    void vec_of_size(std::vector<T> &v)
+    {
+      const std::size_t expected = v.size();
+      vec(v);
+      if (v.size() != expected)
+        fail("it holds an array of " + std::to_string(v.size()) + " values where this run has " +
+             std::to_string(expected));
+    }
     /// InputError unless every byte was read.
     void expect_end() const;
 

@@ -53,6 +53,8 @@ namespace kolsky::coupling
     double work_on_specimen(std::size_t link) const override { return model_.wall_work(links_.at(link).wall); }
     const Timing &timing() const override { return timing_; }
     const std::vector<FaceLink> &links() const { return links_; }
+    void save_state(core::BinaryWriter &out) const override;
+    void restore_state(core::BinaryReader &in) override;
     double time() const { return time_; }
 
     /// Axial momentum of a bar, sum of M_i v_i over axial dofs [N s].

@@ -91,6 +91,8 @@ namespace kolsky::coupling
     std::size_t contact_count(std::size_t link) const { return links_state_.at(link).pairs.size(); }
     const Timing &timing() const override { return timing_; }
     double time() const { return time_; }
+    void save_state(core::BinaryWriter &out) const override;
+    void restore_state(core::BinaryReader &in) override;
 
   private:
     struct Pair

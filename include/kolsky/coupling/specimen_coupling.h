@@ -9,6 +9,12 @@
 #include <string>
 #include <vector>
 
+namespace kolsky::core
+{
+  class BinaryWriter;
+  class BinaryReader;
+} // namespace kolsky::core
+
 namespace kolsky::coupling
 {
   /// Interface bookkeeping of one link [SI]. Forces are on the bar, +x.
@@ -51,5 +57,13 @@ namespace kolsky::coupling
       double dem = 0, bars = 0;
     };
     virtual const Timing &timing() const = 0;
+
+    /// The coupling's own state for a checkpoint: the interface records,
+    /// what its next step reads of the last one, its clock (the bars and the
+    /// DEM model are saved by their owners).
+    virtual void save_state(core::BinaryWriter &out) const = 0;
+    /// Restores save_state() into a coupling of the same parts built again;
+    /// core::InputError when the links differ.
+    virtual void restore_state(core::BinaryReader &in) = 0;
   };
 } // namespace kolsky::coupling

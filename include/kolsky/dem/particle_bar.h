@@ -27,6 +27,12 @@
 #include <string>
 #include <vector>
 
+namespace kolsky::core
+{
+  class BinaryWriter;
+  class BinaryReader;
+} // namespace kolsky::core
+
 namespace kolsky::dem
 {
   struct ParticleBarSettings
@@ -184,6 +190,16 @@ namespace kolsky::dem
     ParticleBarEnergy energy() const;
     /// Memory held by the bar's arrays, bytes.
     std::size_t bytes() const;
+
+    // ---- checkpoints ------------------------------------------------------
+    /// What the bar's future depends on beyond its settings: the disks'
+    /// motion, the end columns' forces and work, the step, the clock, the
+    /// step counters and the columns reached. The pulse and the gauges are
+    /// the caller's, set again on a bar built from the same settings.
+    void save_state(core::BinaryWriter &out) const;
+    /// Restores save_state() into a bar built from the same settings;
+    /// core::InputError when the sizes differ.
+    void restore_state(core::BinaryReader &in);
 
   private:
     struct Force

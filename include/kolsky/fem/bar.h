@@ -10,6 +10,12 @@
 #include <string>
 #include <vector>
 
+namespace kolsky::core
+{
+  class BinaryWriter;
+  class BinaryReader;
+} // namespace kolsky::core
+
 namespace kolsky::fem
 {
   /// The three bar discretisations (doc/model.md 3.1).
@@ -257,6 +263,16 @@ namespace kolsky::fem
     unsigned dof_component(unsigned i) const;
     /// Dofs held at zero (u_r on the axis, fixed ends).
     bool dof_constrained(unsigned i) const;
+
+    // ------------------------------------------------------------ checkpoints
+    /// What the bar's future depends on beyond its settings: the nodal
+    /// vectors, the end faces' pending loads and energy bookkeeping, the
+    /// step and the clock. Pulses and gauges are the caller's, set again on
+    /// a bar built from the same settings.
+    void save_state(core::BinaryWriter &out) const;
+    /// Restores save_state() into a bar built from the same settings;
+    /// core::InputError when the sizes differ.
+    void restore_state(core::BinaryReader &in);
 
   private:
     void check_face(unsigned face) const;

@@ -47,6 +47,9 @@ namespace kolsky::scenes
     /// The bar itself, for the coupling that joins it to the specimen; null
     /// when the bar is of the other kind.
     virtual fem::Bar *fe_bar() { return nullptr; }
+    /// The bar's state for a checkpoint (fem::Bar, dem::ParticleBar save_state).
+    virtual void save_state(core::BinaryWriter &out) const = 0;
+    virtual void restore_state(core::BinaryReader &in) = 0;
     virtual dem::ParticleBar *particle_bar() { return nullptr; }
   };
 

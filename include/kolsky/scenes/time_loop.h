@@ -16,6 +16,12 @@
 #include <string>
 #include <vector>
 
+namespace kolsky::core
+{
+  class BinaryWriter;
+  class BinaryReader;
+} // namespace kolsky::core
+
 namespace kolsky::scenes
 {
   /// Called after a step with the simulated time reached.
@@ -89,6 +95,10 @@ namespace kolsky::scenes
     void add(double t, const std::vector<double> &values);
     const std::vector<double> &times() const { return times_; }
     const std::vector<double> &column(std::size_t i) const { return columns_[i]; }
+    /// The clock, the last state and the record so far, for a checkpoint;
+    /// a restored sampler appends the rows after them to its series.
+    void save_state(core::BinaryWriter &out) const;
+    void restore_state(core::BinaryReader &in);
 
   private:
     io::TimeSeries &series_;
