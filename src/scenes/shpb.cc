@@ -6,6 +6,7 @@
 #include <kolsky/analysis/fits.h>
 #include <kolsky/analysis/fragments.h>
 #include <kolsky/analysis/three_wave_io.h>
+#include <kolsky/core/binary_record.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/coupling/bar_coupling.h>
 #include <kolsky/coupling/particle_bar_coupling.h>
@@ -18,6 +19,7 @@
 #include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/restart.h>
 #include <kolsky/scenes/shpb.h>
 #include <kolsky/scenes/shpb_bars.h>
 #include <kolsky/scenes/specimen.h>
@@ -28,11 +30,14 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 namespace kolsky::scenes
 {
   namespace
   {
+    using dealii::Patterns::Anything;
     using dealii::Patterns::Double;
     using dealii::Patterns::List;
     using clock_type = std::chrono::steady_clock;
@@ -75,6 +80,11 @@ namespace kolsky::scenes
       CrackPatternSettings crack_pattern;
       std::vector<double> snapshots;
       analysis::ThreeWaveSetup setup;
+      double checkpoint_interval = 0;
+      std::string restart;
+      RestartIdentity identity;
+      std::shared_ptr<const core::Checkpoint> restart_checkpoint; // read and checked at parse time
+      std::string restart_entry; // "FILE:LINE: Checkpoints/Restart from = '...'" for later refusals
     };
 
     class ShpbScene : public Scene
@@ -162,10 +172,25 @@ namespace kolsky::scenes
       CrackPatternSettings::declare(prm);
       analysis::ThreeWaveParameters::declare(prm);
       analysis::GaugeRuptureParameters::declare(prm);
+      {
+        auto s = prm.subsection("Checkpoints");
+        prm.declare("Interval", "0", Double(0),
+                    "Simulated time between checkpoints (dem_checkpoint.bin in the results folder), s; 0 = none. "
+                    "A checkpoint holds the whole run: the specimen, the bars and their ends, the coupling, the "
+                    "gauge records and the clocks. Runs with a specimen only (Specimen source/Source = build or "
+                    "file).");
+        prm.declare("Restart from", "", Anything(),
+                    "A checkpoint (from 'Interval') to continue from: one of this scene with the same parameters "
+                    "(but for Output, Threads and these two entries), checked with its header and checksum before "
+                    "the run starts. The specimen and the bars are built again, then take the saved state; the "
+                    "run goes on as the uninterrupted one, bit for bit, its series holding the rows after the "
+                    "checkpoint.");
+      }
     }
 
     void ShpbScene::parse_parameters(const core::ParameterSet &prm)
     {
+      s_.identity = RestartIdentity("shpb", prm, {"Checkpoints/Interval", "Checkpoints/Restart from"});
       const fem::BarInput::Options options{false, false, {}, {}};
       s_.incident = BarChoice::parse(prm, "Incident bar", "incident", options);
       s_.transmitted = BarChoice::parse(prm, "Transmitted bar", "transmitted", options);
@@ -221,6 +246,26 @@ namespace kolsky::scenes
           prm.fail("Shape", "a prescribed pulse: the SHPB scene loads the incident bar's free end with a stress "
                             "history (half-sine, trapezoid, smooth ramp or table); strikers are the bar_wave scene's");
         }
+      {
+        auto s = prm.subsection("Checkpoints");
+        s_.checkpoint_interval = prm.get_double("Interval");
+        const bool restart = !prm.get("Restart from").empty();
+        if (s_.source.source == "none")
+          {
+            const std::string why = ": checkpoints of the shpb scene hold a specimen, and Specimen source/Source = "
+                                    "none has none";
+            prm.require(s_.checkpoint_interval == 0, "Interval", "expected 0" + why);
+            prm.require(!restart, "Restart from", "expected no checkpoint" + why);
+          }
+        s_.restart = restart ? prm.get_input_file("Restart from") : "";
+        s_.restart_checkpoint.reset();
+        if (restart)
+          {
+            s_.restart_checkpoint = std::make_shared<core::Checkpoint>(s_.identity.read(prm, "Restart from", s_.restart));
+            s_.restart_entry = prm.location("Restart from") + ": " + prm.qualified("Restart from") + " = '" +
+                               prm.get("Restart from") + "'";
+          }
+      }
     }
 
     /// One run of the scene: the parts it builds and the records it keeps,
@@ -250,6 +295,7 @@ namespace kolsky::scenes
       void plan_times();
       void couple();
       void open_series();
+      void restore(const core::Checkpoint &checkpoint);
       void run_phases();
       void analyse_waves();
       void analyse_specimen();
@@ -257,6 +303,21 @@ namespace kolsky::scenes
 
     private:
       void report_face_rest();
+      /// Appends the checkpoint sampler to a phase: the last of its samplers,
+      /// so that a checkpoint holds the state after all of a step's records.
+      Phase with_checkpoints(Phase phase);
+      void save_checkpoint() const;
+      // The scene's own state in a checkpoint: the phase, the clocks, the
+      // records the analysis reads, the counters the summary prints.
+      template <class IO, class R>
+      static void scene_state(IO &io, R &run);
+      /// Where each bar face that touches the specimen is along x: the DEM
+      /// wall of an FE face, every disk of a particle bar's end column.
+      std::vector<std::vector<double>> face_positions() const;
+      /// core::RunAborted when a face moved more than
+      /// max_wall_travel_per_radius of the smallest particle radius in the
+      /// step that ended at t.
+      void check_face_travel(double t);
       void couple_directly();
       double step_bars(double dt);
       Phase bars_alone(const std::string &name, double until);
@@ -293,6 +354,15 @@ namespace kolsky::scenes
       std::unique_ptr<dem::ParticleBarContact> direct_particles_;   // particle bars in contact
       double direct_dt_ = 0;
 
+      // the phase reached (0 bars alone, 1 coupled or bars in contact, 2
+      // bars alone with the faces released) and the clocks of the records
+      // and checkpoints, all in a checkpoint
+      std::uint32_t phase_ = 0;
+      double next_dem_sample_ = 0, next_checkpoint_ = 0;
+      std::vector<std::vector<double>> last_face_positions_; // at the last step's end
+      double largest_face_travel_[2] = {0, 0};                // in one step, m
+      bool restored_ = false;
+
       // the times
       double t_ = 0, t_arrival_ = 0, t_wake_ = 0, t_specimen_end_ = 0, t_end_ = 0;
       double dt_bars_ = 0, dt_coupled_ = 0;
@@ -324,6 +394,8 @@ namespace kolsky::scenes
       ShpbRun run(s_, ctx);
       run.build();
       run.open_series();
+      if (s_.restart_checkpoint)
+        run.restore(*s_.restart_checkpoint);
       run.run_phases();
       run.analyse_waves();
       run.analyse_specimen();
@@ -559,30 +631,49 @@ namespace kolsky::scenes
     /// the gauges only after the analysed record).
     void ShpbRun::run_phases()
     {
-      TimeLoop loop(ctx_, "shpb", t_end_);
+      // A restart enters the phase its checkpoint was taken in; what a run
+      // does on entering a phase it has already entered is in the state.
+      const std::uint32_t from = phase_;
+      TimeLoop loop(ctx_, "shpb", t_end_, t_);
       loop.add_sampler([this](double t) {
         gauges_->add(t, {incident_->gauge_strain(gauge_a_), transmitted_->gauge_strain(gauge_b_)});
       });
       auto t0 = clock_type::now();
-      incident_->set_time_step(dt_bars_);
-      transmitted_->set_time_step(dt_bars_);
-      incident_->initialize(0.0);
-      transmitted_->initialize(0.0);
-      gauges_->add(0.0, {incident_->gauge_strain(gauge_a_), transmitted_->gauge_strain(gauge_b_)});
-      loop.run(bars_alone("bars alone", with_specimen_ ? t_wake_ : 0.0));
+      if (!restored_)
+        {
+          incident_->set_time_step(dt_bars_);
+          transmitted_->set_time_step(dt_bars_);
+          incident_->initialize(0.0);
+          transmitted_->initialize(0.0);
+          gauges_->add(0.0, {incident_->gauge_strain(gauge_a_), transmitted_->gauge_strain(gauge_b_)});
+          if (s_.checkpoint_interval > 0)
+            next_checkpoint_ = s_.checkpoint_interval;
+        }
+      if (from == 0)
+        loop.run(with_checkpoints(bars_alone("bars alone", with_specimen_ ? t_wake_ : 0.0)));
       bar_seconds_ += seconds_since(t0);
 
       if (with_specimen_)
         {
-          incident_->set_time_step(dt_coupled_);
-          transmitted_->set_time_step(dt_coupled_);
-          const PhaseTiming timing = loop.run(coupled_phase());
-          output_seconds_ += timing.sampling;
-          const double coupled_seconds = timing.wall - timing.sampling;
-          dem_seconds_ = coupled_->timing().dem;
-          bar_seconds_ += coupled_->timing().bars;
-          coupling_seconds_ = std::max(0.0, coupled_seconds - coupled_->timing().dem - coupled_->timing().bars);
-          bar_seconds_ += loop.run(bars_alone("bars alone (faces released)", t_end_)).wall;
+          if (from < 1)
+            {
+              phase_ = 1;
+              incident_->set_time_step(dt_coupled_);
+              transmitted_->set_time_step(dt_coupled_);
+              next_dem_sample_ = t_;
+              last_face_positions_ = face_positions();
+            }
+          if (from <= 1)
+            {
+              const PhaseTiming timing = loop.run(with_checkpoints(coupled_phase()));
+              output_seconds_ += timing.sampling;
+              const double coupled_seconds = timing.wall - timing.sampling;
+              dem_seconds_ = coupled_->timing().dem;
+              bar_seconds_ += coupled_->timing().bars;
+              coupling_seconds_ = std::max(0.0, coupled_seconds - coupled_->timing().dem - coupled_->timing().bars);
+            }
+          phase_ = 2;
+          bar_seconds_ += loop.run(with_checkpoints(bars_alone("bars alone (faces released)", t_end_))).wall;
         }
       else
         {
@@ -590,6 +681,72 @@ namespace kolsky::scenes
           bar_seconds_ += loop.run(bars_in_contact("bars in contact", t_specimen_end_, true)).wall;
           bar_seconds_ += loop.run(bars_in_contact("bars in contact (past the analysed record)", t_end_, false)).wall;
         }
+    }
+
+    Phase ShpbRun::with_checkpoints(Phase phase)
+    {
+      if (s_.checkpoint_interval > 0)
+        phase.samplers.push_back([this](double t) {
+          if (t >= next_checkpoint_)
+            {
+              next_checkpoint_ += s_.checkpoint_interval;
+              save_checkpoint();
+            }
+        });
+      return phase;
+    }
+
+    template <class IO, class R>
+    void ShpbRun::scene_state(IO &io, R &run)
+    {
+      io.pod(run.phase_), io.pod(run.t_), io.pod(run.next_dem_sample_), io.pod(run.next_checkpoint_);
+      std::uint64_t gauges = run.sg_strain_.size(), faces = run.last_face_positions_.size();
+      io.pod(gauges), io.pod(faces);
+      if constexpr (!std::is_const_v<R>)
+        run.sg_strain_.resize(gauges), run.sg_strain_xx_.resize(gauges), run.last_face_positions_.resize(faces);
+      for (std::uint64_t g = 0; g < gauges; ++g)
+        io.vec(run.sg_strain_[g]), io.vec(run.sg_strain_xx_[g]);
+      for (std::uint64_t f = 0; f < faces; ++f)
+        io.vec(run.last_face_positions_[f]);
+      io.vec(run.sg_time_), io.vec(run.face_time_), io.vec(run.force_in_), io.vec(run.force_out_);
+      io.pod(run.crack_counts_), io.pod(run.cracks_seen_), io.pod(run.snapshots_written_);
+      io.pod(run.largest_face_travel_);
+    }
+
+    void ShpbRun::save_checkpoint() const
+    {
+      core::CheckpointHeader counts = model_->checkpoint_header("shpb");
+      counts.time = t_; // the scene's clock (the DEM's starts when the disc wakes)
+      core::Checkpoint c = s_.identity.new_checkpoint(counts);
+      c.add("dem", model_->checkpoint_state());
+      core::BinaryWriter w;
+      scene_state(w, *this);
+      gauges_->save_state(w);
+      incident_->save_state(w);
+      transmitted_->save_state(w);
+      coupled_->save_state(w);
+      c.add("scene", w.bytes());
+      core::write_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string(), c);
+    }
+
+    /// Continues the run the checkpoint holds on the specimen and bars built
+    /// again: the DEM state, the bars', the coupling's, the records and the
+    /// clocks.
+    void ShpbRun::restore(const core::Checkpoint &checkpoint)
+    {
+      core::BinaryReader r = restore_dem_state(checkpoint, *model_, s_.restart_entry, "this specimen");
+      scene_state(r, *this);
+      if (sg_strain_.size() != specimen_gauges_.size())
+        throw core::InputError(s_.restart_entry + ": a checkpoint of " + std::to_string(specimen_gauges_.size()) +
+                               " specimen gauges, but it holds " + std::to_string(sg_strain_.size()));
+      gauges_->restore_state(r);
+      incident_->restore_state(r);
+      transmitted_->restore_state(r);
+      coupled_->restore_state(r);
+      r.expect_end();
+      restored_ = true;
+      S.set("restart.from", s_.restart);
+      S.set("restart.time_s", t_);
     }
 
     double ShpbRun::step_bars(double dt)
@@ -622,8 +779,21 @@ namespace kolsky::scenes
         coupled_->step(dt_coupled_);
         return t_ += dt_coupled_;
       };
-      phase.samplers = {every_interval(t_, s_.dem_interval, [this](double t) { record_dem(t); }),
-                        at_times(s_.snapshots, t_arrival_, [this](unsigned k, double t) { write_snapshots(k, t); }),
+      // The clocks of the DEM rows and the snapshots are the run's own
+      // members, so that a checkpoint holds them.
+      phase.samplers = {[this](double t) { check_face_travel(t); },
+                        [this](double t) {
+                          if (t >= next_dem_sample_)
+                            {
+                              next_dem_sample_ += s_.dem_interval;
+                              record_dem(t);
+                            }
+                        },
+                        [this](double t) {
+                          while (snapshots_written_ < s_.snapshots.size() &&
+                                 t - t_arrival_ >= s_.snapshots[snapshots_written_])
+                            write_snapshots(snapshots_written_, t);
+                        },
                         [this](double) { ctx_.results.flush_if_due(); }};
       phase.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
       return phase;
@@ -676,6 +846,46 @@ namespace kolsky::scenes
         }));
       phase.samplers.push_back([this](double) { ctx_.results.flush_if_due(); });
       return phase;
+    }
+
+    std::vector<std::vector<double>> ShpbRun::face_positions() const
+    {
+      std::vector<std::vector<double>> out;
+      if (!s_.incident.particles)
+        return {{model_->wall_offset(wall_in_).x}, {model_->wall_offset(wall_out_).x}};
+      for (const auto &[bar, end] : {std::pair{incident_.get(), 1u}, std::pair{transmitted_.get(), 0u}})
+        {
+          const dem::ParticleBar &b = *bar->particle_bar();
+          const unsigned column = end == 0 ? 0 : b.columns() - 1;
+          std::vector<double> x(b.rows());
+          for (unsigned j = 0; j < b.rows(); ++j)
+            x[j] = b.ux()[b.index(column, j)];
+          out.push_back(std::move(x));
+        }
+      return out;
+    }
+
+    void ShpbRun::check_face_travel(double t)
+    {
+      std::vector<std::vector<double>> now = face_positions();
+      const double radius = smallest_radius(*model_), limit = max_wall_travel_per_radius * radius;
+      for (std::size_t k = 0; k < now.size(); ++k)
+        {
+          double travel = 0;
+          for (std::size_t i = 0; i < now[k].size(); ++i)
+            travel = std::max(travel, std::abs(now[k][i] - last_face_positions_[k][i]));
+          largest_face_travel_[k] = std::max(largest_face_travel_[k], travel);
+          if (!(travel <= limit))
+            throw core::RunAborted(
+              std::string("the ") + (k == 0 ? "incident" : "transmitted") + " bar's face moved " +
+              core::message_number(travel) + " m in the step of " + core::message_number(dt_coupled_) +
+              " s that ended at t = " + core::message_number(t) + " s, more than the limit of " +
+              core::message_number(limit) + " m (" + core::message_number(max_wall_travel_per_radius) +
+              " of the smallest particle radius, " + core::message_number(radius) +
+              " m): the bar drives the specimen faster than its contacts resolve; lower the Pulse amplitude "
+              "or Integration/Time step");
+        }
+      last_face_positions_ = std::move(now);
     }
 
     void ShpbRun::record_dem(double t)
@@ -827,6 +1037,8 @@ namespace kolsky::scenes
             S.set(key + ".contact_energy_J", held);
           S.set(key + ".work_mismatch_relative",
                 bar_side != 0 ? (bar_side - r[k].work_dem_side - held) / std::abs(bar_side) : 0.0);
+          S.set(key + ".largest_step_travel_m", largest_face_travel_[k]);
+          S.set(key + ".largest_step_travel_per_smallest_radius", largest_face_travel_[k] / smallest_radius(*model_));
           S.set(key + ".impulse_mismatch_relative",
                 r[k].impulse_on_bar != 0 ? (r[k].impulse_on_dem + r[k].impulse_on_bar) / std::abs(r[k].impulse_on_bar)
                                          : 0.0);

@@ -65,3 +65,8 @@ kolsky_scene_test(PREFIX params NAME validate_refuses_an_unstable_dem_step SCENE
 kolsky_scene_test(PREFIX params NAME validate_refuses_platens_that_cross_in_one_step SCENE dem_lattice PRM ${good_lattice})
 kolsky_scene_test(PREFIX params NAME record_too_short SCENE analyze_shpb PRM ${good_record})
 kolsky_scene_test(PREFIX params NAME flattening_a_rectangle SCENE shpb PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_flattened.prm)
+# Issue 19, finding 11: the bar faces of shpb that move too far in one step.
+kolsky_scene_test(PREFIX params NAME shpb_fe_face_moves_beyond_the_travel_limit SCENE shpb
+                  PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_flattened.prm)
+kolsky_scene_test(PREFIX params NAME shpb_particle_bar_face_moves_beyond_the_travel_limit SCENE shpb
+                  PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_particle_bars.prm)

@@ -173,3 +173,35 @@ if(uniaxial_compression IN_LIST KOLSKY_SCENES)
             "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1e-4")
   set_tests_properties(scene.uniaxial_compression_restart_continues_the_same_run PROPERTIES TIMEOUT 300)
 endif()
+
+# The shpb scene continues a run the same way, the bars and their coupling
+# with it: the flattened elastic disc between fem1d bars (the front reaches
+# it at 193 us, the coupled phase ends at 253 us) checkpoints at 220 us in
+# the coupled phase; between particle bars (front at 217 us, coupled until
+# 277 us) at 240 us. A checkpoint of a run with another pulse, or a damaged
+# one, is refused.
+if(shpb IN_LIST KOLSKY_SCENES)
+  set(_shpb_restart ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>)
+  set(_shpb_fe ${CMAKE_CURRENT_SOURCE_DIR}/shpb_flattened.prm)
+  set(_shpb_fe_sets "Integration/Specimen time=60e-6" "Checkpoints/Interval=2.2e-4" "Threads=1")
+  add_test(NAME scene.shpb_restart_continues_the_same_run
+    COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb same-run
+            "Checkpoints/Restart from" ${_shpb_fe_sets})
+  add_test(NAME scene.shpb_restart_in_the_last_phase_continues_the_same_run
+    COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_last_phase same-run
+            "Checkpoints/Restart from" "Integration/Specimen time=60e-6" "Checkpoints/Interval=3e-4" "Threads=1")
+  add_test(NAME scene.shpb_particle_bars_restart_continues_the_same_run
+    COMMAND ${_shpb_restart} ${CMAKE_CURRENT_SOURCE_DIR}/shpb_particle_bars.prm
+            ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_particle_bars same-run "Checkpoints/Restart from"
+            "Integration/Specimen time=60e-6" "Checkpoints/Interval=2.4e-4" "Threads=1")
+  add_test(NAME scene.shpb_restart_refuses_a_checkpoint_of_another_run
+    COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_other "other:Pulse/Amplitude=30e6"
+            "Checkpoints/Restart from" ${_shpb_fe_sets})
+  add_test(NAME scene.shpb_restart_refuses_a_corrupted_checkpoint
+    COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_corrupted corrupted
+            "Checkpoints/Restart from" ${_shpb_fe_sets})
+  set_tests_properties(scene.shpb_restart_continues_the_same_run
+    scene.shpb_restart_in_the_last_phase_continues_the_same_run scene.shpb_particle_bars_restart_continues_the_same_run
+    scene.shpb_restart_refuses_a_checkpoint_of_another_run scene.shpb_restart_refuses_a_corrupted_checkpoint
+    PROPERTIES TIMEOUT 400)
+endif()

@@ -16,6 +16,8 @@ restart from ("DEM output/Restart from"). CASE is then one of
   other-lattice   (dem_lattice) a restart with another lattice size is
                   refused: exit 2, one line naming the entry and the
                   parameter that differs;
+  other:P=V       a restart of a run that sets P=V besides (another
+                  parameter file) is refused the same way, naming P;
   corrupted       a restart from the checkpoint with 4 bytes overwritten is
                   refused: exit 2, one line naming the entry and the damage;
   validate        `--validate` refuses the damaged checkpoint the same way and
@@ -64,7 +66,7 @@ def summary(folder):
 def series(folder):
     with h5py.File(os.path.join(folder, 'run.h5'), 'r') as f:
         rows = {name: {c: group[c][()] for c in group} for name, group in f['series'].items()}
-        cracks = {c: f['dem/cracks'][c][()] for c in f['dem/cracks']}
+        cracks = {c: f['dem/cracks'][c][()] for c in f['dem/cracks']} if 'dem/cracks' in f else {}
     return rows, cracks
 
 
@@ -99,14 +101,28 @@ def same_run(binary, prm, first, checkpoint, workdir, sets, restart):
         if a.get(key) != b.get(key):
             failures.append('summary %s: %r uninterrupted, %r restarted' % (key, a.get(key), b.get(key)))
     (rows_a, cracks_a), (rows_b, cracks_b) = series(first), series(restarted)
+    if set(rows_a) != set(rows_b):
+        failures.append('series %s uninterrupted, %s restarted' % (sorted(rows_a), sorted(rows_b)))
+    resumed = False
     for name, columns in rows_b.items():
-        times = rows_a[name]['time']
-        # the rows after the checkpoint's step (the summary prints its time to 10 digits)
-        k = int(numpy.searchsorted(times, start * (1 + 1e-9), side='right'))
+        if name not in rows_a:
+            continue
+        total = len(next(iter(rows_a[name].values())))
+        written = len(next(iter(columns.values())))
+        if 'time' in columns and written != total:
+            # the rows after the checkpoint's step (the summary prints its time to 10 digits)
+            k = int(numpy.searchsorted(rows_a[name]['time'], start * (1 + 1e-9), side='right'))
+        else:
+            # a series without a time column (its rows a suffix of the
+            # uninterrupted run's), or one written whole after the run
+            k = max(0, total - written)
+        resumed = resumed or 0 < written < total
         for column, values in columns.items():
             if rows_a[name][column][k:].tobytes() != values.tobytes():
                 failures.append('series %s/%s: the restart\'s %d rows are not the uninterrupted run\'s last %d'
-                                % (name, column, len(values), len(times) - k))
+                                % (name, column, len(values), total - k))
+    if not resumed:
+        failures.append('no series of the restart holds fewer rows than the uninterrupted run\'s: it did not resume')
     for column in cracks_a:
         if cracks_a[column].tobytes() != cracks_b[column].tobytes():
             failures.append('crack log %s differs' % column)
@@ -141,6 +157,10 @@ def main():
     elif case == 'other-lattice':
         done = run(binary, prm, os.path.join(workdir, 'other'), sets, [restart + checkpoint, 'Lattice/Columns=20'])
         failures = refused(done, [entry, 'Lattice/Columns = 30', 'this run has 20'])
+    elif case.startswith('other:'):
+        other = case[len('other:'):]
+        done = run(binary, prm, os.path.join(workdir, 'other'), sets, [restart + checkpoint, other])
+        failures = refused(done, [entry, other.split('=')[0], 'this run has'])
     elif case == 'corrupted':
         done = run(binary, prm, os.path.join(workdir, 'corrupted'), sets, [restart + damaged])
         failures = refused(done, [entry, 'damaged'])
