@@ -1,3 +1,4 @@
+#include <kolsky/core/interrupt.h>
 #include <kolsky/dem/contacts.h>
 
 #include <cmath>
@@ -6,20 +7,14 @@ namespace kolsky::dem
 {
   void Contacts::resize(std::size_t n)
   {
-    i.resize(n);
-    j.resize(n);
-    state.resize(n);
-    klass.resize(n);
-    fs_linear.resize(n);
-    fs_bond.resize(n);
-    m_bond.resize(n);
-    gap_bond.resize(n);
-    tensile.resize(n);
-    cohesion.resize(n);
-    fx.resize(n);
-    fy.resize(n);
-    mi.resize(n);
-    mj.resize(n);
+    // The arrays of a large specimen's contacts take a noticeable time each
+    // to fill: a stop is heeded between them.
+    auto grow = [n](auto &array) {
+      array.resize(n);
+      core::throw_if_stop_requested("making the contact list");
+    };
+    grow(i), grow(j), grow(state), grow(klass), grow(fs_linear), grow(fs_bond), grow(m_bond), grow(gap_bond);
+    grow(tensile), grow(cohesion), grow(fx), grow(fy), grow(mi), grow(mj);
   }
 
   std::size_t Contacts::bytes() const

@@ -1,3 +1,4 @@
+#include <kolsky/core/interrupt.h>
 #include <kolsky/dem/lattice.h>
 
 #include <cmath>
@@ -21,22 +22,25 @@ namespace kolsky::dem
       l.x_max = x0;
       l.y_max = y0;
       for (std::size_t k = 0; k < rows; ++k)
-        for (std::size_t i = 0; i < columns; ++i)
-          {
-            const double x = x0 + radius + 2 * radius * double(i) + (hex && (k % 2) ? radius : 0.0);
-            const double y = y0 + radius + l.row_pitch * double(k);
-            const std::size_t p = model.add_particle(x, y, radius, density, mineral, grain);
-            l.x_max = std::max(l.x_max, x + radius);
-            l.y_max = std::max(l.y_max, y + radius);
-            if (k == 0)
-              l.bottom_row.push_back(p);
-            if (k + 1 == rows)
-              l.top_row.push_back(p);
-            if (i == 0)
-              l.left_column.push_back(p);
-            if (i + 1 == columns)
-              l.right_column.push_back(p);
-          }
+        {
+          core::throw_if_stop_requested("building the lattice");
+          for (std::size_t i = 0; i < columns; ++i)
+            {
+              const double x = x0 + radius + 2 * radius * double(i) + (hex && (k % 2) ? radius : 0.0);
+              const double y = y0 + radius + l.row_pitch * double(k);
+              const std::size_t p = model.add_particle(x, y, radius, density, mineral, grain);
+              l.x_max = std::max(l.x_max, x + radius);
+              l.y_max = std::max(l.y_max, y + radius);
+              if (k == 0)
+                l.bottom_row.push_back(p);
+              if (k + 1 == rows)
+                l.top_row.push_back(p);
+              if (i == 0)
+                l.left_column.push_back(p);
+              if (i + 1 == columns)
+                l.right_column.push_back(p);
+            }
+        }
       return l;
     }
   } // namespace

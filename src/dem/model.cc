@@ -1,6 +1,7 @@
 // The orchestrator of the DEM parts: building, bonding, the step in its
 // four calls, and the energy account's sums.
 #include <kolsky/core/input_error.h>
+#include <kolsky/core/interrupt.h>
 #include <kolsky/dem/integration.h>
 #include <kolsky/dem/model.h>
 
@@ -114,6 +115,8 @@ namespace kolsky::dem
     std::size_t made = 0;
     for (std::size_t c = 0; c < c_.size(); ++c)
       {
+        if (c % 65536 == 0)
+          core::throw_if_stop_requested("bonding the specimen");
         if (c_.state[c] & contact_bonded)
           continue;
         const std::uint32_t i = c_.i[c], j = c_.j[c];

@@ -1,4 +1,5 @@
 #include <kolsky/core/input_error.h>
+#include <kolsky/core/interrupt.h>
 #include <kolsky/dem/neighbour_list.h>
 
 #include <algorithm>
@@ -29,6 +30,29 @@ namespace kolsky::dem
     return grid;
   }
 
+  namespace
+  {
+    // std::sort in chunks, then merged pairwise: the same order, with a stop
+    // heeded between the pieces (sorting the pairs of millions of particles
+    // at once takes seconds).
+    void sort_keys(std::vector<std::uint64_t> &keys)
+    {
+      const std::size_t chunk = std::size_t(1) << 20, n = keys.size();
+      for (std::size_t lo = 0; lo < n; lo += chunk)
+        {
+          core::throw_if_stop_requested("searching the particles' neighbours");
+          std::sort(keys.begin() + long(lo), keys.begin() + long(std::min(n, lo + chunk)));
+        }
+      for (std::size_t width = chunk; width < n; width *= 2)
+        for (std::size_t lo = 0; lo + width < n; lo += 2 * width)
+          {
+            core::throw_if_stop_requested("searching the particles' neighbours");
+            std::inplace_merge(keys.begin() + long(lo), keys.begin() + long(lo + width),
+                               keys.begin() + long(std::min(n, lo + 2 * width)));
+          }
+    }
+  } // namespace
+
   std::vector<std::uint64_t> candidate_pairs(const Particles &p, double reach)
   {
     const std::size_t n = p.size();
@@ -51,25 +75,29 @@ namespace kolsky::dem
     const std::vector<std::uint32_t> &start = grid.cell_start(), &order = grid.items();
     const long ncx = grid.nx(), ncy = grid.ny();
     for (long cy = 0; cy < ncy; ++cy)
-      for (long cx = 0; cx < ncx; ++cx)
-        {
-          const std::size_t c = grid.cell_index(int(cx), int(cy));
-          for (std::uint32_t u = start[c]; u < start[c + 1]; ++u)
-            {
-              for (std::uint32_t v = u + 1; v < start[c + 1]; ++v)
-                test(order[u], order[v]);
-              for (const auto &o : offsets)
-                {
-                  const long nx = cx + o[0], ny = cy + o[1];
-                  if (nx < 0 || nx >= ncx || ny >= ncy)
-                    continue;
-                  const std::size_t d = grid.cell_index(int(nx), int(ny));
-                  for (std::uint32_t v = start[d]; v < start[d + 1]; ++v)
-                    test(order[u], order[v]);
-                }
-            }
-        }
-    std::sort(keys.begin(), keys.end());
+      {
+        // a row of cells takes far less than a second, even in the largest specimens
+        core::throw_if_stop_requested("searching the particles' neighbours");
+        for (long cx = 0; cx < ncx; ++cx)
+          {
+            const std::size_t c = grid.cell_index(int(cx), int(cy));
+            for (std::uint32_t u = start[c]; u < start[c + 1]; ++u)
+              {
+                for (std::uint32_t v = u + 1; v < start[c + 1]; ++v)
+                  test(order[u], order[v]);
+                for (const auto &o : offsets)
+                  {
+                    const long nx = cx + o[0], ny = cy + o[1];
+                    if (nx < 0 || nx >= ncx || ny >= ncy)
+                      continue;
+                    const std::size_t d = grid.cell_index(int(nx), int(ny));
+                    for (std::uint32_t v = start[d]; v < start[d + 1]; ++v)
+                      test(order[u], order[v]);
+                  }
+              }
+          }
+      }
+    sort_keys(keys);
     return keys;
   }
 
@@ -82,8 +110,10 @@ namespace kolsky::dem
     {
       const std::size_t na = old.size(), nb = keys.size();
       std::size_t a = 0, b = 0;
-      while (a < na || b < nb)
+      for (std::size_t seen = 0; a < na || b < nb; ++seen)
         {
+          if (seen % 65536 == 0)
+            core::throw_if_stop_requested("searching the particles' neighbours");
           const std::uint64_t ka = a < na ? pair_key(old.i[a], old.j[a]) : ~std::uint64_t(0);
           const std::uint64_t kb = b < nb ? keys[b] : ~std::uint64_t(0);
           if (ka == kb)

@@ -44,6 +44,8 @@ namespace kolsky::grains
     const auto &P = d.packing;
     for (std::size_t p = 0; p < P.size(); ++p)
       {
+        if (p % 65536 == 0)
+          core::throw_if_stop_requested("building the specimen's particles");
         const std::uint32_t g = d.grains.particle_grain[p];
         const std::uint32_t m = d.grains.grain_mineral[g];
         model.add_particle(P.centres[p].x(), P.centres[p].y(), P.radii[p], d.mineral_density.at(m),

@@ -67,6 +67,15 @@ if(specimen IN_LIST KOLSKY_SCENES)
   set_tests_properties(scene.packing_heeds_sigint PROPERTIES TIMEOUT 120)
 endif()
 
+# ... and while the model is built: the particles placed, their neighbours
+# searched, the contact list filled, the bonds made (finding 12).
+if(dem_lattice IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.model_building_heeds_sigterm
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/build_interrupt_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/kill_dem_lattice.prm ${CMAKE_CURRENT_BINARY_DIR}/build_interrupted)
+  set_tests_properties(scene.model_building_heeds_sigterm PROPERTIES TIMEOUT 180)
+endif()
+
 # A run shows its progress on stderr, a line at a time when stderr is not a
 # terminal, and nothing with --quiet.
 if(bar_wave IN_LIST KOLSKY_SCENES)
