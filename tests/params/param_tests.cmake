@@ -70,3 +70,7 @@ kolsky_scene_test(PREFIX params NAME shpb_fe_face_moves_beyond_the_travel_limit 
                   PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_flattened.prm)
 kolsky_scene_test(PREFIX params NAME shpb_particle_bar_face_moves_beyond_the_travel_limit SCENE shpb
                   PRM ${CMAKE_SOURCE_DIR}/tests/scenes/shpb_particle_bars.prm)
+# Issue 19, finding 10: --validate refuses what the run refuses before it starts.
+kolsky_scene_test(PREFIX params NAME validate_refuses_an_undecodable_image SCENE specimen
+                  PRM ${CMAKE_SOURCE_DIR}/tests/scenes/specimen_bad_image.prm)
+kolsky_scene_test(PREFIX params NAME validate_refuses_an_element_size_that_wraps SCENE bar_wave PRM ${good_bar_wave})
