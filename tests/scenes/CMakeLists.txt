@@ -186,9 +186,10 @@ endif()
 # The shpb scene continues a run the same way, the bars and their coupling
 # with it: the flattened elastic disc between fem1d bars (the front reaches
 # it at 193 us, the coupled phase ends at 253 us) checkpoints at 220 us in
-# the coupled phase; between particle bars (front at 217 us, coupled until
-# 277 us) at 240 us. A checkpoint of a run with another pulse, or a damaged
-# one, is refused.
+# the coupled phase (at 180 us, before the disc wakes at 183 us, and at
+# 300 us, with the faces released, too); between particle bars (front at
+# 217 us, coupled until 277 us) at 240 us. A checkpoint of a run with another
+# pulse, or a damaged one, is refused, by --validate too.
 if(shpb IN_LIST KOLSKY_SCENES)
   set(_shpb_restart ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py $<TARGET_FILE:kolsky>)
   set(_shpb_fe ${CMAKE_CURRENT_SOURCE_DIR}/shpb_flattened.prm)
@@ -199,6 +200,12 @@ if(shpb IN_LIST KOLSKY_SCENES)
   add_test(NAME scene.shpb_restart_in_the_last_phase_continues_the_same_run
     COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_last_phase same-run
             "Checkpoints/Restart from" "Integration/Specimen time=60e-6" "Checkpoints/Interval=3e-4" "Threads=1")
+  add_test(NAME scene.shpb_restart_before_the_disc_wakes_continues_the_same_run
+    COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_bars_alone same-run
+            "Checkpoints/Restart from" "Integration/Specimen time=60e-6" "Checkpoints/Interval=1.8e-4" "Threads=1")
+  add_test(NAME scene.shpb_validate_refuses_a_bad_checkpoint
+    COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_validate validate
+            "Checkpoints/Restart from" ${_shpb_fe_sets})
   add_test(NAME scene.shpb_particle_bars_restart_continues_the_same_run
     COMMAND ${_shpb_restart} ${CMAKE_CURRENT_SOURCE_DIR}/shpb_particle_bars.prm
             ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_particle_bars same-run "Checkpoints/Restart from"
@@ -211,6 +218,7 @@ if(shpb IN_LIST KOLSKY_SCENES)
             "Checkpoints/Restart from" ${_shpb_fe_sets})
   set_tests_properties(scene.shpb_restart_continues_the_same_run
     scene.shpb_restart_in_the_last_phase_continues_the_same_run scene.shpb_particle_bars_restart_continues_the_same_run
+    scene.shpb_restart_before_the_disc_wakes_continues_the_same_run scene.shpb_validate_refuses_a_bad_checkpoint
     scene.shpb_restart_refuses_a_checkpoint_of_another_run scene.shpb_restart_refuses_a_corrupted_checkpoint
     PROPERTIES TIMEOUT 400)
 endif()
