@@ -342,6 +342,8 @@ namespace kolsky::coupling
           flat.push_back(lateral), flat.push_back(weight);
         out.vec(flat);
       }
+    for (const FlexibleFace &f : flexible_) // the node order is the constructor's
+      out.vec(f.u), out.vec(f.v), out.vec(f.last_u), out.vec(f.last_force);
   }
 
   void BarSpecimenCoupling::restore_state(core::BinaryReader &in)
@@ -356,5 +358,7 @@ namespace kolsky::coupling
         for (std::size_t k = 0; k + 1 < flat.size(); k += 2)
           points.emplace_back(flat[k], flat[k + 1]);
       }
+    for (FlexibleFace &f : flexible_)
+      in.vec_of_size(f.u), in.vec_of_size(f.v), in.vec_of_size(f.last_u), in.vec_of_size(f.last_force);
   }
 } // namespace kolsky::coupling

@@ -197,6 +197,10 @@ if(shpb IN_LIST KOLSKY_SCENES)
   add_test(NAME scene.shpb_restart_continues_the_same_run
     COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb same-run
             "Checkpoints/Restart from" ${_shpb_fe_sets})
+  # fem2d strips: their faces are flexible walls whose nodal state the checkpoint holds
+  add_test(NAME scene.shpb_fem2d_restart_continues_the_same_run
+    COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_fem2d same-run
+            "Checkpoints/Restart from" ${_shpb_fe_sets} "Incident bar/Model=fem2d" "Transmitted bar/Model=fem2d")
   add_test(NAME scene.shpb_restart_in_the_last_phase_continues_the_same_run
     COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_last_phase same-run
             "Checkpoints/Restart from" "Integration/Specimen time=60e-6" "Checkpoints/Interval=3e-4" "Threads=1")
@@ -216,7 +220,7 @@ if(shpb IN_LIST KOLSKY_SCENES)
   add_test(NAME scene.shpb_restart_refuses_a_corrupted_checkpoint
     COMMAND ${_shpb_restart} ${_shpb_fe} ${CMAKE_CURRENT_BINARY_DIR}/restart_shpb_corrupted corrupted
             "Checkpoints/Restart from" ${_shpb_fe_sets})
-  set_tests_properties(scene.shpb_restart_continues_the_same_run
+  set_tests_properties(scene.shpb_restart_continues_the_same_run scene.shpb_fem2d_restart_continues_the_same_run
     scene.shpb_restart_in_the_last_phase_continues_the_same_run scene.shpb_particle_bars_restart_continues_the_same_run
     scene.shpb_restart_before_the_disc_wakes_continues_the_same_run scene.shpb_validate_refuses_a_bad_checkpoint
     scene.shpb_restart_refuses_a_checkpoint_of_another_run scene.shpb_restart_refuses_a_corrupted_checkpoint
