@@ -19,7 +19,9 @@ usage: wave_fidelity_test.py KOLSKY RUN_PY WORKDIR
   rod theory: fem1d steel sqrt(210e9 / 7800) within 1e-4, the particle bar
   sqrt(420e9 / 7800) (its compressive modulus, twice the bond's) within 1e-3;
 - the strip and round references change less from their second to their
-  last level than from their first to their second.
+  last level than from their first to their second;
+- a second run.py in the same folder reuses every run (none is run again)
+  and gives the same errors.
 """
 import json
 import math
@@ -62,4 +64,10 @@ check(abs(particles['c'] / math.sqrt(420e9 / 7800) - 1) < 1e-3, 'particle bar wa
 for ref in ('strip', 'round'):
     changes = [r['change'] for r in study['reference_levels'] if r['reference'] == ref]
     check(len(changes) >= 2 and changes[-1] < changes[0], '%s reference changes %s decrease' % (ref, changes))
+subprocess.run(['/usr/bin/python3', run_py, '--kolsky', kolsky, '--out', work, '--quick'], check=True)
+with open(os.path.join(work, 'wave-fidelity.json')) as f:
+    again = json.load(f)
+check(again['reused_runs'] == again['runs'] == study['runs'] and study['reused_runs'] == 0,
+      'the second run reuses %d of %d runs (the first %d)' % (again['reused_runs'], again['runs'], study['reused_runs']))
+check([r.get('l2') for r in again['rows']] == [r.get('l2') for r in rows], 'the second run gives the same errors')
 sys.exit(1 if failures else 0)
