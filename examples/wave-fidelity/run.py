@@ -480,7 +480,7 @@ def plot(out, pulses, rows, rate, converged):
             handles.setdefault(label, line)
         ax.set_xlabel('wall time, one thread [s]')
         ax.set_ylabel('relative L2 error of the stress at the gauge (0.5 m)' +
-                      (', band-limited (Gaussian, sigma = %g us)' % (BAND_SIGMA * 1e6)
+                      ('\nband-limited (Gaussian, sigma = %g us)' % (BAND_SIGMA * 1e6)
                        if MEASURE[pulse] == 'band' else ''))
         ax.set_title(PULSES[pulse]['label'] + ('' if all(converged.get((pulse, n), False) for n in ('strip', 'round'))
                                                else '\nhollow: against a 2D reference not converged to 1e-4'),
