@@ -247,7 +247,12 @@ def orders(rows, key):
 def resolution(r):
     if r['model'] == 'particles':
         return 'r = %.4g mm' % (r['radius'] * 1e3)
-    return 'p = %d, h = %g mm' % (r['p'], r['h'] * 1e3) + (', dt = %g ns' % (r['dt'] * 1e9) if r.get('fixed_dt') else '')
+    dt = ''
+    if r.get('fixed_dt'):
+        dt = ', dt = %g ns' % (r['dt'] * 1e9)
+    elif r['family'].endswith('-ref'):
+        dt = ', dt = %.3g ns (stable)' % (r['dt'] * 1e9)
+    return 'p = %d, h = %g mm' % (r['p'], r['h'] * 1e3) + dt
 
 
 def main():
