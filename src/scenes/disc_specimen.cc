@@ -201,6 +201,27 @@ namespace kolsky::scenes
       S.set("cracks.macro_crack.nucleation_count", m.nucleation_count);
       S.set("cracks.macro_crack.median_abs_y_m", m.median_abs_y);
     }
+
+    /// Fragments over the damage clock (run.h5 only): the bonds intact at
+    /// each time are those intact at the end and those of later cracks.
+    void report_fragment_history(RunContext &ctx, const dem::Model &model, const std::vector<double> &crack_times,
+                                 double span, double interval)
+    {
+      const auto &c = model.contacts();
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> broken;
+      for (const auto &crack : model.cracks())
+        broken.emplace_back(crack.i, crack.j);
+      std::vector<double> times;
+      for (double s = 0; s <= span; s += interval)
+        times.push_back(s);
+      const auto h = analysis::fragment_history(analysis::disc_volumes(model.particles().radius, model.thickness()),
+                                                analysis::intact_bond_pairs(c.i, c.j, c.state, dem::contact_bonded),
+                                                broken, crack_times, times);
+      ctx.results.write_vector("/dem/fragments/history/time", h.time, "s");
+      ctx.results.write_vector("/dem/fragments/history/count", h.count, "1");
+      ctx.results.write_vector("/dem/fragments/history/largest", h.largest, "m^3");
+      ctx.results.write_vector("/dem/fragments/history/d50", h.d50, "m^3");
+    }
   } // namespace
 
   CrackReport report_cracks_and_fragments(RunContext &ctx, const dem::Model &model, const grains::DiscSpecimen &disc,
@@ -217,6 +238,7 @@ namespace kolsky::scenes
     if (!cracks.empty())
       report_crack_field(ctx, disc, settings, damage_span, damage_interval, set, report);
     report_fragments_and_macro_crack(ctx, model, set, settings, report);
+    report_fragment_history(ctx, model, report.times, damage_span, damage_interval);
     return report;
   }
 

@@ -1046,6 +1046,28 @@ namespace kolsky::scenes
         S.set("stages.missing", stages.missing);
       if (cracks.times.empty())
         return;
+      // The orientation of the cracks so far at each stage point, by type,
+      // per 10 degrees from the loading axis (the paper's Fig. 14 roses).
+      const auto &records = model_->cracks();
+      const char *type_name[] = {"ig_tension", "ig_shear", "tg_tension", "tg_shear"};
+      const std::pair<const char *, double> at[] = {{"A", stages.initiation},  {"B", stages.propagation},
+                                                    {"C", stages.coalescence}, {"D", stages.branching},
+                                                    {"E", stages.crushing}};
+      for (const auto &[name, time] : at)
+        {
+          if (!std::isfinite(time))
+            continue;
+          std::vector<std::vector<double>> rose(4, std::vector<double>(18, 0.0));
+          for (std::size_t k = 0; k < records.size(); ++k)
+            if (cracks.times[k] <= time)
+              rose[2 * records[k].transgranular + records[k].shear]
+                  [std::min<std::size_t>(17, std::size_t(records[k].angle / 10.0))] += 1;
+          const std::string group = std::string("/dem/stages/") + name;
+          ctx_.results.write_scalar(group + "/time", time, "s");
+          for (int type = 0; type < 4; ++type)
+            ctx_.results.write_vector(group + "/orientation_" + type_name[type], rose[type],
+                                      "cracks per 10 degrees from the loading axis");
+        }
       std::vector<double> sorted = cracks.times, times;
       std::sort(sorted.begin(), sorted.end());
       for (double t = sorted.front(); t <= sorted.back(); t += 0.25 * rule.rate_window)

@@ -20,6 +20,18 @@ namespace kolsky::analysis
   Fragments find_fragments(const std::vector<double> &particle_volume,
                            const std::vector<std::pair<std::uint32_t, std::uint32_t>> &intact_bonds);
 
+  /// Fragments over time: at each of `times`, the fragments of the bonds
+  /// intact then, which are those intact at the end and those `broken` after
+  /// that time (`broken_time`, on the clock of `times`).
+  struct FragmentHistory
+  {
+    std::vector<double> time, count, largest, d50; // s, 1, m^3, m^3
+  };
+  FragmentHistory fragment_history(const std::vector<double> &particle_volume,
+                                   const std::vector<std::pair<std::uint32_t, std::uint32_t>> &intact_at_end,
+                                   const std::vector<std::pair<std::uint32_t, std::uint32_t>> &broken,
+                                   const std::vector<double> &broken_time, const std::vector<double> &times);
+
   /// The contacts (i[k], j[k]) whose state[k] has the `bonded` bit, as pairs.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> intact_bond_pairs(const std::vector<std::uint32_t> &i,
                                                                          const std::vector<std::uint32_t> &j,

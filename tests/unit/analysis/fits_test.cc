@@ -140,3 +140,46 @@ TEST(Fragments, ConnectedComponentsAndD50)
   // Passing: 1/6 at size 1, 3/6 at size 2, 1 at size 3: 50 % at size 2.
   EXPECT_DOUBLE_EQ(f.d50, 2.0);
 }
+
+TEST(Fragments, HistoryIsTheFragmentsOfTheBondsIntactAtEachTime)
+{
+  // A 20 x 20 square lattice of bonds, a third of them broken at random
+  // times: the history, built backward from the end, against the fragments
+  // of the bonds intact at each time, found directly.
+  const std::uint32_t side = 20;
+  std::vector<double> volume(side * side);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (auto &v : volume)
+    v = 1 + unit(rng);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> all, intact, broken;
+  std::vector<double> broken_time, all_time;
+  for (std::uint32_t y = 0; y < side; ++y)
+    for (std::uint32_t x = 0; x < side; ++x)
+      for (const auto [dx, dy] : {std::pair{1u, 0u}, std::pair{0u, 1u}})
+        if (x + dx < side && y + dy < side)
+          {
+            const std::pair<std::uint32_t, std::uint32_t> bond{y * side + x, (y + dy) * side + x + dx};
+            const double t = unit(rng) < 0.6 ? INFINITY : unit(rng);
+            all.push_back(bond), all_time.push_back(t);
+            if (std::isinf(t))
+              intact.push_back(bond);
+            else
+              broken.push_back(bond), broken_time.push_back(t);
+          }
+  const std::vector<double> times{0.9, 0.0, 0.25, 0.5, 0.75, 1.0};
+  const auto h = fragment_history(volume, intact, broken, broken_time, times);
+  ASSERT_EQ(h.count.size(), times.size());
+  for (std::size_t q = 0; q < times.size(); ++q)
+    {
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> then;
+      for (std::size_t b = 0; b < all.size(); ++b)
+        if (all_time[b] > times[q])
+          then.push_back(all[b]);
+      const auto direct = find_fragments(volume, then);
+      EXPECT_EQ(h.count[q], double(direct.size.size())) << "t = " << times[q];
+      EXPECT_DOUBLE_EQ(h.largest[q], direct.size.front()) << "t = " << times[q];
+      EXPECT_DOUBLE_EQ(h.d50[q], direct.d50) << "t = " << times[q];
+    }
+  EXPECT_GT(h.count[5], 10 * h.count[1]); // the lattice falls apart
+}
