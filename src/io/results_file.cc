@@ -278,6 +278,26 @@ namespace kolsky::io
     write_1d(file_, dataset_path, H5T_NATIVE_INT64, values, unit);
   }
 
+  void ResultsFile::write_strings(const std::string &dataset_path, const std::vector<std::string> &values)
+  {
+    const hid_t group = ensure_group(parent_of(dataset_path));
+    const hid_t type = utf8_string_type();
+    const hsize_t size = values.size();
+    const hid_t space = H5Screate_simple(1, &size, nullptr);
+    const hid_t ds = check_id(H5Dcreate2(file_, dataset_path.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
+                                         H5P_DEFAULT),
+                              "create dataset " + dataset_path);
+    std::vector<const char *> data;
+    for (const auto &v : values)
+      data.push_back(v.c_str());
+    if (!data.empty())
+      check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + dataset_path);
+    H5Dclose(ds);
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Gclose(group);
+  }
+
   void ResultsFile::write_attribute(const std::string &object_path, const std::string &name,
                                     const std::string &value)
   {

@@ -76,6 +76,8 @@ namespace kolsky::io
     /// A 1-D integer dataset.
     void write_vector(const std::string &dataset_path, const std::vector<std::int64_t> &values,
                       const std::string &unit);
+    /// A 1-D dataset of UTF-8 strings (a table's text column).
+    void write_strings(const std::string &dataset_path, const std::vector<std::string> &values);
     /// A string attribute on an existing group or dataset ("/" for the root).
     void write_attribute(const std::string &object_path, const std::string &name,
                          const std::string &value);
