@@ -3,6 +3,7 @@
 #include <kolsky/core/input_error.h>
 #include <kolsky/io/results_file.h>
 #include <kolsky/scenes/frame.h>
+#include <kolsky/scenes/sweep.h>
 #include <kolsky/version.h>
 
 #if KOLSKY_HAVE_DEM
@@ -35,6 +36,9 @@ namespace
         << "  kolsky --validate FILE.prm [--set ...]         check a parameter file without running it\n"
         << "  kolsky --print-params SCENE                    every parameter of SCENE with its default\n"
         << "  kolsky --list-scenes                           the scenes this executable has\n"
+        << "  kolsky sweep SWEEP.prm [--jobs N]              one scene over lists of values and seeds, several\n"
+        << "                                                 cases at once (and over MPI ranks under mpirun);\n"
+        << "                                                 resumes when run again (doc/sweep.md)\n"
         << "  kolsky csv RUN.h5 SERIES [OUT.csv]             a time series of run.h5 as CSV\n"
         << "  kolsky analyze-shpb RECORD.csv SETUP.prm [--set ...]\n"
         << "                                                 three-wave analysis of recorded gauge signals\n"
@@ -254,6 +258,8 @@ int main(int argc, char **argv)
     }
   if (first == "csv")
     return export_csv(args);
+  if (first == "sweep")
+    return kolsky::scenes::run_sweep(argc, argv);
   if (first == "bench")
     return bench(args);
 

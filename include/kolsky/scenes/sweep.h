@@ -1,0 +1,53 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace kolsky::scenes
+{
+  /// One varied entry of a sweep file: `Sub/Entry` and its values as written.
+  struct SweepEntry
+  {
+    std::string entry;
+    std::vector<std::string> values;
+    unsigned line = 0; ///< where the sweep file sets it
+  };
+
+  /// What a sweep file (doc/sweep.md) asks: one scene file, the entries to
+  /// vary and how their lists combine, the seeds, the folder.
+  struct SweepSpec
+  {
+    std::string sweep_file;      ///< as named on the command line
+    std::string parameter_file;  ///< the scene's file, absolute
+    unsigned parameter_file_line = 0;
+    std::string folder;          ///< the sweep folder, absolute
+    bool zip = false;            ///< Combine = zip (else product)
+    std::vector<SweepEntry> vary;
+    SweepEntry seeds;            ///< entry = Seed entry; values empty without seeds
+    unsigned jobs = 0;           ///< 0: the cores of this machine shared among its ranks
+  };
+
+  /// One case: its index in the sweep's order, its values (one a varied
+  /// entry, then the seed) and its folder name made from them.
+  struct SweepCase
+  {
+    std::size_t index = 0;
+    std::vector<std::pair<std::string, std::string>> values; // entry, value
+    std::string name;
+  };
+
+  /// Reads a sweep file; core::InputError, one line naming the file, the line
+  /// and the entry, when it is malformed.
+  SweepSpec read_sweep_file(const std::string &path);
+
+  /// The cases of a sweep in their order: the product (first entry slowest)
+  /// or the zip of the varied lists, each crossed with every seed.
+  std::vector<SweepCase> expand_sweep(const SweepSpec &spec);
+
+  /// `kolsky sweep SWEEP.prm [--jobs N]`: runs every case as a child kolsky
+  /// process, several at once, spread over the MPI ranks when started under
+  /// mpirun, and writes sweep.h5, sweep.csv and sweep.json. Initialises MPI
+  /// itself; returns the exit code.
+  int run_sweep(int argc, char **argv);
+} // namespace kolsky::scenes
