@@ -173,3 +173,16 @@ if(uniaxial_compression IN_LIST KOLSKY_SCENES)
             "Checkpoints/Restart from" "Platens/Velocity=0.2" "Checkpoints/Interval=1e-4")
   set_tests_properties(scene.uniaxial_compression_restart_continues_the_same_run PROPERTIES TIMEOUT 300)
 endif()
+
+# kolsky sweep: its table against direct runs, killed and stopped sweeps
+# resumed, two MPI ranks, a failed case, bad sweep input.
+if(bar_wave IN_LIST KOLSKY_SCENES)
+  find_program(KOLSKY_MPIEXEC NAMES mpiexec mpirun)
+  if(NOT KOLSKY_MPIEXEC)
+    set(KOLSKY_MPIEXEC "")
+  endif()
+  add_test(NAME scene.sweep_resumes_and_spreads_over_ranks
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep "${KOLSKY_MPIEXEC}")
+  set_tests_properties(scene.sweep_resumes_and_spreads_over_ranks PROPERTIES TIMEOUT 600)
+endif()
