@@ -17,7 +17,7 @@ BUILD_DIR=${KOLSKY_BUILD_DIR:-build}
 JOBS=${KOLSKY_JOBS:-$(nproc)}
 
 PACKAGES="cmake make g++ git libdeal.ii-dev libeigen3-dev libopencv-dev libhdf5-dev libgtest-dev
-          hdf5-tools python3 python3-numpy python3-h5py python3-matplotlib"
+          openmpi-bin hdf5-tools python3 python3-numpy python3-h5py python3-matplotlib"
 
 install_missing() {
   local missing=() p
