@@ -819,45 +819,42 @@ namespace kolsky::scenes
         throw core::InputError(sweep + ":" + std::to_string(spec.parameter_file_line) + ": Parameter file = '" +
                                spec.parameter_file + "': " + error_line(scratch / "validate-0.err"));
 
-      // Each value alone, which names the entry and the line of a refused value.
-      std::vector<const SweepEntry *> entries;
-      for (const auto &e : spec.vary)
-        entries.push_back(&e);
-      if (!spec.seeds.values.empty())
-        entries.push_back(&spec.seeds);
+      // Every case whole; for the first refused one, each of its values
+      // alone, which names the entry and the line of the value refused.
       commands.clear();
-      std::vector<std::pair<const SweepEntry *, std::string>> singles;
-      for (const SweepEntry *e : entries)
-        for (const auto &v : e->values)
-          {
-            SweepCase one;
-            one.name = plain.name;
-            one.values = {{e->entry, v}};
-            commands.push_back(case_command(spec, one, exe));
-            singles.emplace_back(e, v);
-          }
-      auto codes = validate_all(commands, scratch, jobs);
-      for (std::size_t i = 0; i < codes.size(); ++i)
-        if (codes[i] != 0)
-          {
-            const SweepEntry &e = *singles[i].first;
-            const std::string name = &e == &spec.seeds ? "Seeds (" + e.entry + ")" : "Vary/" + e.entry;
-            throw core::InputError(sweep + ":" + std::to_string(e.line) + ": " + name + " = '" + singles[i].second +
-                                   "': " + error_line(scratch / ("validate-" + std::to_string(i) + ".err")));
-          }
-
-      // Every case whole: values that pass alone may conflict together.
+      for (const auto &c : cases)
+        commands.push_back(case_command(spec, c, exe));
+      const auto codes = validate_all(commands, scratch, jobs);
+      const auto refused = std::find_if(codes.begin(), codes.end(), [](int code) { return code != 0; });
+      if (refused == codes.end())
+        return;
+      const SweepCase &c = cases[std::size_t(refused - codes.begin())];
+      const std::string whole = error_line(scratch / ("validate-" + std::to_string(refused - codes.begin()) + ".err"));
+      auto line_of = [&](const std::string &entry) -> const SweepEntry & {
+        for (const auto &e : spec.vary)
+          if (e.entry == entry)
+            return e;
+        return spec.seeds;
+      };
       commands.clear();
-      if (entries.size() > 1)
+      for (const auto &value : c.values)
         {
-          for (const auto &c : cases)
-            commands.push_back(case_command(spec, c, exe));
-          codes = validate_all(commands, scratch, jobs);
-          for (std::size_t i = 0; i < codes.size(); ++i)
-            if (codes[i] != 0)
-              throw core::InputError(sweep + ":" + std::to_string(entries.front()->line) + ": case " + cases[i].name +
-                                     ": " + error_line(scratch / ("validate-" + std::to_string(i) + ".err")));
+          SweepCase one;
+          one.name = plain.name;
+          one.values = {value};
+          commands.push_back(case_command(spec, one, exe));
         }
+      const auto single = validate_all(commands, scratch, jobs);
+      for (std::size_t k = 0; k < single.size(); ++k)
+        if (single[k] != 0)
+          {
+            const SweepEntry &e = line_of(c.values[k].first);
+            const std::string name = &e == &spec.seeds ? "Seeds (" + e.entry + ")" : "Vary/" + e.entry;
+            throw core::InputError(sweep + ":" + std::to_string(e.line) + ": " + name + " = '" + c.values[k].second +
+                                   "': " + error_line(scratch / ("validate-" + std::to_string(k) + ".err")));
+          }
+      throw core::InputError(sweep + ":" + std::to_string(line_of(c.values.front().first).line) + ": case " + c.name +
+                             " (its values pass alone, not together): " + whole);
     }
 
     // ----------------------------------------------------------------------
