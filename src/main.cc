@@ -36,7 +36,7 @@ namespace
         << "  kolsky --validate FILE.prm [--set ...]         check a parameter file without running it\n"
         << "  kolsky --print-params SCENE                    every parameter of SCENE with its default\n"
         << "  kolsky --list-scenes                           the scenes this executable has\n"
-        << "  kolsky sweep SWEEP.prm [--jobs N]              one scene over lists of values and seeds, several\n"
+        << "  kolsky sweep SWEEP.prm [--jobs N] [--validate] one scene over lists of values and seeds, several\n"
         << "                                                 cases at once (and over MPI ranks under mpirun);\n"
         << "                                                 resumes when run again (doc/sweep.md)\n"
         << "  kolsky csv RUN.h5 SERIES [OUT.csv]             a time series of run.h5 as CSV\n"

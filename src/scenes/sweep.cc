@@ -480,6 +480,7 @@ namespace kolsky::scenes
       pid_t pid = -1;
       const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
       posix_spawn_file_actions_destroy(&actions);
+      errno = rc;
       return rc == 0 ? pid : -1;
     }
 
@@ -796,9 +797,8 @@ namespace kolsky::scenes
     /// InputError naming the sweep file, the line and the entry of the
     /// first value a scene refuses.
     void validate_cases(const SweepSpec &spec, const std::vector<SweepCase> &cases, const std::string &exe,
-                        unsigned jobs)
+                        unsigned jobs, const fs::path &scratch)
     {
-      const fs::path scratch = fs::path(spec.folder) / ".validate";
       fs::create_directories(scratch);
       struct Cleanup
       {
@@ -1097,7 +1097,7 @@ namespace kolsky::scenes
 
     /// Everything after MPI is up: rank 0 validates, every rank runs its
     /// share, rank 0 writes the table.
-    int sweep(const std::string &sweep_file, unsigned jobs_option, MPI_Comm comm)
+    int sweep(const std::string &sweep_file, unsigned jobs_option, bool validate_only, MPI_Comm comm)
     {
       int rank = 0, size = 1;
       MPI_Comm_rank(comm, &rank);
@@ -1114,7 +1114,17 @@ namespace kolsky::scenes
         {
           spec = read_sweep_file(sweep_file);
           cases = expand_sweep(spec);
-          if (rank == 0)
+          if (rank == 0 && validate_only)
+            {
+              // Checks without touching the sweep folder.
+              const fs::path scratch =
+                fs::temp_directory_path() / ("kolsky-sweep-validate-" + std::to_string(::getpid()));
+              validate_cases(spec, cases, exe, jobs_option ? jobs_option : spec.jobs ? spec.jobs : default_jobs(MPI_COMM_SELF),
+                             scratch);
+              std::cout << sweep_file << ": a valid sweep of " << cases.size() << " cases of " << spec.parameter_file
+                        << std::endl;
+            }
+          else if (rank == 0)
             {
               fs::create_directories(spec.folder);
               try
@@ -1127,7 +1137,7 @@ namespace kolsky::scenes
                                          std::to_string(e.owner().pid) + ": wait until it ends, or choose another");
                 }
               const unsigned jobs = jobs_option ? jobs_option : spec.jobs ? spec.jobs : default_jobs(MPI_COMM_SELF);
-              validate_cases(spec, cases, exe, jobs);
+              validate_cases(spec, cases, exe, jobs, fs::path(spec.folder) / ".validate");
             }
         }
       catch (const core::InputError &e)
@@ -1151,7 +1161,7 @@ namespace kolsky::scenes
       MPI_Request request;
       MPI_Ibcast(&verdict, 1, MPI_INT, 0, comm, &request);
       wait_asleep(request);
-      if (verdict != core::exit_ok)
+      if (verdict != core::exit_ok || validate_only)
         return verdict;
       if (rank == 0)
         write_atomically(fs::path(spec.folder) / "sweep.prm", read_text(sweep_file));
@@ -1269,10 +1279,13 @@ namespace kolsky::scenes
     // argv: kolsky sweep SWEEP.prm [--jobs N]
     std::string file;
     unsigned jobs = 0;
+    bool validate_only = false;
     for (int i = 2; i < argc; ++i)
       {
         const std::string a = argv[i];
-        if (a == "--jobs")
+        if (a == "--validate")
+          validate_only = true;
+        else if (a == "--jobs")
           {
             const std::string v = i + 1 < argc ? argv[++i] : "";
             if (v.empty() || v.size() > 4 || v.find_first_not_of("0123456789") != std::string::npos || std::stoul(v) == 0)
@@ -1287,9 +1300,9 @@ namespace kolsky::scenes
           return sweep_usage_error("a second sweep file '" + a + "'; give one");
       }
     if (file.empty())
-      return sweep_usage_error("no sweep file given: kolsky sweep SWEEP.prm [--jobs N]");
+      return sweep_usage_error("no sweep file given: kolsky sweep SWEEP.prm [--jobs N] [--validate]");
     // One thread: the sweep only waits for its cases.
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    return sweep(file, jobs, MPI_COMM_WORLD);
+    return sweep(file, jobs, validate_only, MPI_COMM_WORLD);
   }
 } // namespace kolsky::scenes

@@ -46,3 +46,10 @@ if(specimen IN_LIST KOLSKY_SCENES)
            COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/truncated_image_test.py $<TARGET_FILE:kolsky>
                    ${CMAKE_SOURCE_DIR}/params/specimen-geomac-maps.prm ${CMAKE_CURRENT_BINARY_DIR}/truncated_image)
 endif()
+
+# 5. The shipped sweep files pass `kolsky sweep --validate` (every case through
+#    the scene's own --validate).
+if(bar_wave IN_LIST KOLSKY_SCENES)
+  add_test(NAME params.validate_sweep.sweep-bar-wave-amplitude
+           COMMAND kolsky sweep ${CMAKE_SOURCE_DIR}/params/sweep-bar-wave-amplitude.prm --validate)
+endif()
