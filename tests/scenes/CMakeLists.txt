@@ -225,4 +225,16 @@ if(shpb IN_LIST KOLSKY_SCENES)
     scene.shpb_restart_before_the_disc_wakes_continues_the_same_run scene.shpb_validate_refuses_a_bad_checkpoint
     scene.shpb_restart_refuses_a_checkpoint_of_another_run scene.shpb_restart_refuses_a_corrupted_checkpoint
     PROPERTIES TIMEOUT 400)
+
+# kolsky sweep: its table against direct runs, killed and stopped sweeps
+# resumed, two MPI ranks, a failed case, bad sweep input.
+if(bar_wave IN_LIST KOLSKY_SCENES)
+  find_program(KOLSKY_MPIEXEC NAMES mpiexec mpirun)
+  if(NOT KOLSKY_MPIEXEC)
+    set(KOLSKY_MPIEXEC "")
+  endif()
+  add_test(NAME scene.sweep_resumes_and_spreads_over_ranks
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep "${KOLSKY_MPIEXEC}")
+  set_tests_properties(scene.sweep_resumes_and_spreads_over_ranks PROPERTIES TIMEOUT 600)
 endif()
