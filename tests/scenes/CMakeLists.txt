@@ -225,6 +225,7 @@ if(shpb IN_LIST KOLSKY_SCENES)
     scene.shpb_restart_before_the_disc_wakes_continues_the_same_run scene.shpb_validate_refuses_a_bad_checkpoint
     scene.shpb_restart_refuses_a_checkpoint_of_another_run scene.shpb_restart_refuses_a_corrupted_checkpoint
     PROPERTIES TIMEOUT 400)
+endif()
 
 # kolsky sweep: its table against direct runs, killed and stopped sweeps
 # resumed, two MPI ranks, a failed case, bad sweep input.
