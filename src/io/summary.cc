@@ -9,6 +9,29 @@
 
 namespace kolsky::io
 {
+  std::string json_string(const std::string &s)
+  {
+    std::string out = "\"";
+    for (const char c : s)
+      switch (c)
+        {
+          case '"': out += "\\\""; break;
+          case '\\': out += "\\\\"; break;
+          case '\n': out += "\\n"; break;
+          case '\t': out += "\\t"; break;
+          default:
+            if (static_cast<unsigned char>(c) < 0x20)
+              {
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\u%04x", c);
+                out += buf;
+              }
+            else
+              out += c;
+        }
+    return out + "\"";
+  }
+
   namespace
   {
     std::vector<std::string> split_key(const std::string &key)
@@ -18,29 +41,6 @@ namespace kolsky::io
       for (std::string p; std::getline(ss, p, '.');)
         parts.push_back(p);
       return parts;
-    }
-
-    std::string quoted(const std::string &s)
-    {
-      std::string out = "\"";
-      for (const char c : s)
-        switch (c)
-          {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
-            default:
-              if (static_cast<unsigned char>(c) < 0x20)
-                {
-                  char buf[8];
-                  std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                  out += buf;
-                }
-              else
-                out += c;
-          }
-      return out + "\"";
     }
 
     std::string number_text(double v)
@@ -57,7 +57,7 @@ namespace kolsky::io
       std::string operator()(double v) const { return number_text(v); }
       std::string operator()(std::int64_t v) const { return std::to_string(v); }
       std::string operator()(bool v) const { return v ? "true" : "false"; }
-      std::string operator()(const std::string &v) const { return quoted(v); }
+      std::string operator()(const std::string &v) const { return json_string(v); }
       std::string operator()(const std::vector<double> &v) const
       {
         std::string out = "[";
@@ -129,7 +129,7 @@ namespace kolsky::io
       out += "{";
       for (std::size_t i = 0; i < node.children.size(); ++i)
         {
-          out += (i ? ",\n" : "\n") + std::string(2 * (depth + 1), ' ') + quoted(node.children[i].name) + ": ";
+          out += (i ? ",\n" : "\n") + std::string(2 * (depth + 1), ' ') + json_string(node.children[i].name) + ": ";
           write_node(node.children[i], depth + 1, out);
         }
       out += "\n" + std::string(2 * depth, ' ') + "}";

@@ -8,22 +8,21 @@
 
 namespace kolsky::scenes
 {
+  std::string duration_text(double seconds)
+  {
+    const long s = std::lround(std::max(0.0, seconds));
+    char buffer[32];
+    if (s < 60)
+      std::snprintf(buffer, sizeof buffer, "%ld s", s);
+    else if (s < 3600)
+      std::snprintf(buffer, sizeof buffer, "%ld min %02ld s", s / 60, s % 60);
+    else
+      std::snprintf(buffer, sizeof buffer, "%ld h %02ld min", s / 3600, (s / 60) % 60);
+    return buffer;
+  }
+
   namespace
   {
-    /// 75 s as "1 min 15 s", 4000 s as "1 h 06 min".
-    std::string duration_text(double seconds)
-    {
-      const long s = std::lround(std::max(0.0, seconds));
-      char buffer[32];
-      if (s < 60)
-        std::snprintf(buffer, sizeof buffer, "%ld s", s);
-      else if (s < 3600)
-        std::snprintf(buffer, sizeof buffer, "%ld min %02ld s", s / 60, s % 60);
-      else
-        std::snprintf(buffer, sizeof buffer, "%ld h %02ld min", s / 3600, (s / 60) % 60);
-      return buffer;
-    }
-
     /// A simulated time in the unit that reads best (us for the SHPB's waves).
     std::string sim_time_text(double t)
     {

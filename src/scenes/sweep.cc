@@ -3,7 +3,9 @@
 #include <kolsky/core/parameters.h>
 #include <kolsky/io/results_file.h>
 #include <kolsky/io/results_folder.h>
+#include <kolsky/io/summary.h>
 #include <kolsky/scenes/frame.h>
+#include <kolsky/scenes/progress.h>
 #include <kolsky/scenes/sweep.h>
 
 #include <deal.II/base/mpi.h>
@@ -54,29 +56,6 @@ namespace kolsky::scenes
       if (!text.empty() && text.back() == ',')
         items.push_back("");
       return items;
-    }
-
-    std::string json_string(const std::string &s)
-    {
-      std::string out = "\"";
-      for (const char c : s)
-        {
-          if (c == '"' || c == '\\')
-            out += '\\', out += c;
-          else if (c == '\n')
-            out += "\\n";
-          else if (c == '\t')
-            out += "\\t";
-          else if (static_cast<unsigned char>(c) < 0x20)
-            {
-              char buffer[8];
-              std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-              out += buffer;
-            }
-          else
-            out += c;
-        }
-      return out + "\"";
     }
 
     std::string number_text(double v)
@@ -629,14 +608,14 @@ namespace kolsky::scenes
                           const Record *record)
     {
       std::ostringstream out;
-      out << "{\n  \"index\": " << c.index << ",\n  \"name\": " << json_string(c.name) << ",\n  \"values\": {";
+      out << "{\n  \"index\": " << c.index << ",\n  \"name\": " << io::json_string(c.name) << ",\n  \"values\": {";
       for (std::size_t k = 0; k < c.values.size(); ++k)
-        out << (k ? ", " : "") << json_string(c.values[k].first) << ": " << json_string(c.values[k].second);
-      out << "},\n  \"command\": " << json_string(command) << ",\n  \"parameter_file_hash\": "
-          << json_string(scene_text_hash) << ",\n";
+        out << (k ? ", " : "") << io::json_string(c.values[k].first) << ": " << io::json_string(c.values[k].second);
+      out << "},\n  \"command\": " << io::json_string(command) << ",\n  \"parameter_file_hash\": "
+          << io::json_string(scene_text_hash) << ",\n";
       if (record)
-        out << "  \"state\": " << json_string(record->status) << ",\n  \"exit_code\": " << record->exit_code
-            << ",\n  \"reason\": " << json_string(record->reason) << "\n}\n";
+        out << "  \"state\": " << io::json_string(record->status) << ",\n  \"exit_code\": " << record->exit_code
+            << ",\n  \"reason\": " << io::json_string(record->reason) << "\n}\n";
       else
         out << "  \"state\": \"running\"\n}\n";
       return out.str();
@@ -691,19 +670,6 @@ namespace kolsky::scenes
       record.status = "finished";
       record.reason = strings["reason"];
       return true;
-    }
-
-    std::string duration_text(double seconds)
-    {
-      const long s = std::lround(std::max(0.0, seconds));
-      char buffer[32];
-      if (s < 60)
-        std::snprintf(buffer, sizeof buffer, "%ld s", s);
-      else if (s < 3600)
-        std::snprintf(buffer, sizeof buffer, "%ld min %02ld s", s / 60, s % 60);
-      else
-        std::snprintf(buffer, sizeof buffer, "%ld h %02ld min", s / 3600, (s / 60) % 60);
-      return buffer;
     }
 
     /// The progress line: cases finished, failed and running, and the time
@@ -1008,30 +974,30 @@ namespace kolsky::scenes
       // JSON
       {
         std::ostringstream json;
-        json << "{\n  \"sweep_file\": " << json_string(fs::absolute(spec.sweep_file).string())
-             << ",\n  \"parameter_file\": " << json_string(spec.parameter_file) << ",\n  \"columns\": [\"case\"";
+        json << "{\n  \"sweep_file\": " << io::json_string(fs::absolute(spec.sweep_file).string())
+             << ",\n  \"parameter_file\": " << io::json_string(spec.parameter_file) << ",\n  \"columns\": [\"case\"";
         for (const auto &v : varied)
-          json << ", " << json_string(v);
+          json << ", " << io::json_string(v);
         json << ", \"exit_code\", \"status\", \"reason\"";
         for (const auto &k : keys)
-          json << ", " << json_string(k);
+          json << ", " << io::json_string(k);
         json << "],\n  \"rows\": [";
         for (std::size_t i = 0; i < records.size(); ++i)
           {
             const Record &r = records[i];
             const SweepCase &c = cases[r.index];
-            json << (i ? "," : "") << "\n    {\"case\": " << json_string(c.name);
+            json << (i ? "," : "") << "\n    {\"case\": " << io::json_string(c.name);
             for (const auto &[entry, value] : c.values)
               {
                 const std::string n = parses(value) ? number_text(std::stod(value)) : "";
-                json << ", " << json_string(entry) << ": " << (n.empty() ? json_string(value) : n);
+                json << ", " << io::json_string(entry) << ": " << (n.empty() ? io::json_string(value) : n);
               }
-            json << ", \"exit_code\": " << r.exit_code << ", \"status\": " << json_string(r.status)
-                 << ", \"reason\": " << json_string(r.reason);
+            json << ", \"exit_code\": " << r.exit_code << ", \"status\": " << io::json_string(r.status)
+                 << ", \"reason\": " << io::json_string(r.reason);
             for (const auto &k : keys)
               {
                 const std::string n = number_text(value_of(r, k));
-                json << ", " << json_string(k) << ": " << (n.empty() ? "null" : n);
+                json << ", " << io::json_string(k) << ": " << (n.empty() ? "null" : n);
               }
             json << "}";
           }

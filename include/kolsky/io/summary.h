@@ -7,6 +7,9 @@
 
 namespace kolsky::io
 {
+  /// `s` as a JSON string literal, quotes and escapes included.
+  std::string json_string(const std::string &s);
+
   /// The human-readable summary of a run's scalar results, written as JSON.
   /// Keys are dotted paths ("gauge.A.rel_l2_error") that become nested
   /// objects; insertion order is kept so that the file reads in the order the

@@ -25,6 +25,10 @@ namespace kolsky::scenes
     return ::isatty(STDERR_FILENO) ? ProgressMode::terminal : ProgressMode::lines;
   }
 
+  /// A wall duration as a user reads it: 75 s as "1 min 15 s", 4000 s as
+  /// "1 h 06 min".
+  std::string duration_text(double seconds);
+
   /// The line a user watching a long run reads: the phase, the simulated
   /// time against the planned end, the share done, the wall time and an
   /// estimate of the time left. The estimate runs the rest of the phase at
