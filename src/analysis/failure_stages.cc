@@ -61,10 +61,10 @@ namespace kolsky::analysis
         // The rate on a clock of a quarter window from one window before the
         // first crack to one after the last.
         const double dt = 0.25 * rule.rate_window;
-        std::vector<double> t;
+        std::vector<double> &t = stages.rate_time;
         for (double s = sorted.front() - rule.rate_window; s <= sorted.back() + rule.rate_window; s += dt)
           t.push_back(s);
-        const auto rate = crack_rate(sorted, t, rule.rate_window);
+        const std::vector<double> &rate = stages.rate = crack_rate(sorted, t, rule.rate_window);
         const std::size_t peak = std::size_t(std::max_element(rate.begin(), rate.end()) - rate.begin());
         stages.peak_crack_rate = rate[peak];
         stages.coalescence = t[peak];

@@ -1046,6 +1046,8 @@ namespace kolsky::scenes
         S.set("stages.missing", stages.missing);
       if (cracks.times.empty())
         return;
+      ctx_.results.write_vector("/dem/crack_rate/time", stages.rate_time, "s");
+      ctx_.results.write_vector("/dem/crack_rate/rate", stages.rate, "1/s");
       // The orientation of the cracks so far at each stage point, by type,
       // per 10 degrees from the loading axis (the paper's Fig. 14 roses).
       const auto &records = model_->cracks();
@@ -1068,12 +1070,6 @@ namespace kolsky::scenes
             ctx_.results.write_vector(group + "/orientation_" + type_name[type], rose[type],
                                       "cracks per 10 degrees from the loading axis");
         }
-      std::vector<double> sorted = cracks.times, times;
-      std::sort(sorted.begin(), sorted.end());
-      for (double t = sorted.front(); t <= sorted.back(); t += 0.25 * rule.rate_window)
-        times.push_back(t);
-      ctx_.results.write_vector("/dem/crack_rate/time", times, "s");
-      ctx_.results.write_vector("/dem/crack_rate/rate", analysis::crack_rate(sorted, times, rule.rate_window), "1/s");
     }
 
     /// Work and impulse each bar face passed into the specimen, as the bar's

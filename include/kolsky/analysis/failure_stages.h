@@ -36,6 +36,10 @@ namespace kolsky::analysis
     double peak_crack_rate = NAN; ///< [1/s]
     double peak_stress = NAN;     ///< [Pa]
     double peak_stress_time = NAN;
+    /// The crack rate the points A-D were read from: its clock, a quarter
+    /// window apart from one window before the first crack to one after the
+    /// last [s], and the rate there [1/s] (empty without cracks).
+    std::vector<double> rate_time, rate;
     /// Empty when every point was found; otherwise which were not, and why.
     std::string missing;
   };

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace kolsky::analysis;
@@ -46,6 +47,9 @@ TEST(FailureStages, TheRuleFindsTheStagesOfAConstructedCurve)
   // C: the rate's peak
   EXPECT_NEAR(stages.coalescence, centre, 0.5e-6);
   EXPECT_NEAR(stages.peak_crack_rate, n / (spread * std::sqrt(2 * M_PI)), 0.01 * n / spread);
+  // the curve it returns is the one it read the points from
+  ASSERT_EQ(stages.rate.size(), stages.rate_time.size());
+  EXPECT_EQ(*std::max_element(stages.rate.begin(), stages.rate.end()), stages.peak_crack_rate);
   // D: the rate falls through half its peak
   EXPECT_NEAR(stages.branching, centre + spread * std::sqrt(2 * std::log(2.0)), 0.1e-6);
   // E: the stress falls through 10 % of its peak after it

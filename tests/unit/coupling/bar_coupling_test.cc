@@ -43,24 +43,39 @@ namespace
       wall = model->add_wall(face);
     }
   };
+
+  /// Half the coupled stable step for the bar and the block at rest in
+  /// their account, which starts here.
+  double start(Impact &s, coupling::BarSpecimenCoupling &c)
+  {
+    const double dt = 0.5 * c.stable_time_step();
+    s.bar->set_time_step(dt);
+    s.bar->initialize(0.0);
+    s.model->compute_forces();
+    s.model->reset_energy_account();
+    return dt;
+  }
+
+  /// Steps the coupling and returns the largest interface force [N].
+  double run(coupling::BarSpecimenCoupling &c, double dt, int steps)
+  {
+    double largest_force = 0;
+    for (int n = 0; n < steps; ++n)
+      {
+        c.step(dt);
+        largest_force = std::max(largest_force, std::abs(c.interfaces()[0].force));
+      }
+    return largest_force;
+  }
 } // namespace
 
 TEST(BarCoupling, MomentumIsConservedToRoundOffAndWorkAgrees)
 {
   Impact s;
   coupling::BarSpecimenCoupling c(*s.model, {{s.bar.get(), 0, s.wall, "transmitted"}});
-  const double dt = 0.5 * c.stable_time_step();
-  s.bar->set_time_step(dt);
-  s.bar->initialize(0.0);
-  s.model->compute_forces();
-  s.model->reset_energy_account();
+  const double dt = start(s, c);
   const double p0 = coupling::BarSpecimenCoupling::dem_momentum(*s.model);
-  double largest_force = 0;
-  for (int n = 0; n < 4000; ++n)
-    {
-      c.step(dt);
-      largest_force = std::max(largest_force, std::abs(c.interfaces()[0].force));
-    }
+  const double largest_force = run(c, dt, 4000);
   ASSERT_GT(largest_force, 100.0) << "the block never hit the bar";
   const double p_dem = coupling::BarSpecimenCoupling::dem_momentum(*s.model);
   const double p_bar = coupling::BarSpecimenCoupling::bar_momentum(*s.bar);
@@ -118,19 +133,10 @@ TEST(BarCoupling, AStripFaceBendsUnderContactsThatSlideAcrossIt)
     s.model->particles().vy[p] = -20.0;
   s.wall = s.model->add_wall(face);
   coupling::BarSpecimenCoupling c(*s.model, {{s.bar.get(), 0, s.wall, "transmitted"}});
-  const double dt = 0.5 * c.stable_time_step();
-  s.bar->set_time_step(dt);
-  s.bar->initialize(0.0);
-  s.model->compute_forces();
-  s.model->reset_energy_account();
+  const double dt = start(s, c);
   const double e0 = s.model->energies().initial_energy;
   const double px0 = coupling::BarSpecimenCoupling::dem_momentum(*s.model);
-  double largest_force = 0;
-  for (int n = 0; n < 4000; ++n)
-    {
-      c.step(dt);
-      largest_force = std::max(largest_force, std::abs(c.interfaces()[0].force));
-    }
+  const double largest_force = run(c, dt, 4000);
   ASSERT_GT(largest_force, 100.0) << "the block never hit the bar";
   const auto dem = s.model->energies();
   const double dem_now = dem.kinetic_translational + dem.kinetic_rotational + dem.strain_linear + dem.strain_bond;
