@@ -304,4 +304,59 @@ namespace kolsky::analysis
     fit.rms_residual = fit.quality.rms_residual;
     return fit;
   }
+
+  double LogTrendFit::evaluate(double rate) const
+  {
+    return intercept + slope * std::log(rate);
+  }
+
+  LogTrendFit fit_log_trend(const std::vector<double> &strain_rate, const std::vector<double> &y)
+  {
+    check_sizes(strain_rate, y, 2, "rate trend fit");
+    const std::size_t n = y.size();
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (!(strain_rate[i] > 0))
+          throw std::invalid_argument("rate trend fit: every strain rate must be positive");
+        x[i] = std::log(strain_rate[i]);
+      }
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      mx += x[i] / double(n), my += y[i] / double(n);
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+    LogTrendFit fit;
+    fit.quality.points = n;
+    fit.quality.degrees_of_freedom = n - 2;
+    fit.quality.converged = true;
+    // a spread of rates below round-off of their logarithms is one rate
+    if (!(sxx > 1e-20 * (1 + mx * mx) * double(n)))
+      {
+        fit.intercept = my;
+        fit.intercept_error = fit.slope_error = NAN;
+        fit.quality.caveat = "rate trend fit: every point is at one strain rate, so no trend can be given; sweep "
+                             "over several rates";
+        return fit;
+      }
+    fit.slope = sxy / sxx;
+    fit.intercept = my - fit.slope * mx;
+    double cost = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      cost += std::pow(y[i] - fit.evaluate(strain_rate[i]), 2);
+    fit.quality.rms_residual = std::sqrt(cost / double(n));
+    if (n == 2)
+      {
+        fit.intercept_error = fit.slope_error = NAN;
+        fit.quality.caveat = "rate trend fit: two points fit a line exactly, so no uncertainty can be given; add "
+                             "points";
+        return fit;
+      }
+    const double s2 = cost / double(n - 2);
+    fit.slope_error = std::sqrt(s2 / sxx);
+    fit.intercept_error = std::sqrt(s2 * (1.0 / double(n) + mx * mx / sxx));
+    return fit;
+  }
+
 } // namespace kolsky::analysis

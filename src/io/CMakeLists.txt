@@ -1,3 +1,3 @@
 kolsky_add_module(NAME io
-  SOURCES results_file.cc results_folder.cc summary.cc vtu.cc
+  SOURCES flat_json.cc results_file.cc results_folder.cc summary.cc vtu.cc
   DEPENDS kolsky::hdf5)

@@ -2,11 +2,13 @@
 #include <kolsky/core/interrupt.h>
 #include <kolsky/core/parameters.h>
 #include <kolsky/io/results_file.h>
+#include <kolsky/io/flat_json.h>
 #include <kolsky/io/results_folder.h>
 #include <kolsky/io/summary.h>
 #include <kolsky/scenes/frame.h>
 #include <kolsky/scenes/progress.h>
 #include <kolsky/scenes/sweep.h>
+#include <kolsky/scenes/sweep_rate_fits.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -93,147 +95,6 @@ namespace kolsky::scenes
       fs::rename(partial, path);
     }
 
-    // ----------------------------------------------------------------------
-    // The numbers of a summary.json, flattened to dotted keys. The summary is
-    // the frame's own output (io::Summary), so the reader needs only what that
-    // writes: objects, numbers, strings, booleans and arrays of numbers.
-
-    class FlatJson
-    {
-    public:
-      FlatJson(const std::string &text, std::vector<std::pair<std::string, double>> &numbers,
-               std::map<std::string, std::string> &strings)
-        : s_(text), numbers_(numbers), strings_(strings)
-      {}
-
-      void parse()
-      {
-        value("");
-        space();
-        if (i_ != s_.size())
-          throw std::runtime_error("text after the JSON value");
-      }
-
-    private:
-      void space()
-      {
-        while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_])))
-          ++i_;
-      }
-      char peek()
-      {
-        space();
-        if (i_ >= s_.size())
-          throw std::runtime_error("unexpected end of JSON");
-        return s_[i_];
-      }
-      void expect(char c)
-      {
-        if (peek() != c)
-          throw std::runtime_error(std::string("expected '") + c + "' at offset " + std::to_string(i_));
-        ++i_;
-      }
-      std::string string_value()
-      {
-        expect('"');
-        std::string out;
-        while (i_ < s_.size() && s_[i_] != '"')
-          {
-            if (s_[i_] == '\\' && i_ + 1 < s_.size())
-              {
-                const char e = s_[++i_];
-                if (e == 'n')
-                  out += '\n';
-                else if (e == 't')
-                  out += '\t';
-                else if (e == 'u' && i_ + 4 < s_.size())
-                  out += char(std::stoi(s_.substr(i_ + 1, 4), nullptr, 16)), i_ += 4;
-                else
-                  out += e;
-              }
-            else
-              out += s_[i_];
-            ++i_;
-          }
-        expect('"');
-        return out;
-      }
-      void value(const std::string &key)
-      {
-        const char c = peek();
-        if (c == '{')
-          {
-            ++i_;
-            if (peek() == '}')
-              {
-                ++i_;
-                return;
-              }
-            while (true)
-              {
-                const std::string name = string_value();
-                expect(':');
-                value(key.empty() ? name : key + "." + name);
-                if (peek() == ',')
-                  {
-                    ++i_;
-                    continue;
-                  }
-                expect('}');
-                return;
-              }
-          }
-        if (c == '[')
-          {
-            // Arrays (a profile, a list of radii) are not table cells.
-            int depth = 0;
-            do
-              {
-                if (s_[i_] == '[')
-                  ++depth;
-                else if (s_[i_] == ']')
-                  --depth;
-                else if (s_[i_] == '"')
-                  {
-                    string_value();
-                    continue;
-                  }
-                ++i_;
-              }
-            while (depth > 0 && i_ < s_.size());
-            return;
-          }
-        if (c == '"')
-          {
-            strings_[key] = string_value();
-            return;
-          }
-        if (s_.compare(i_, 4, "true") == 0)
-          {
-            numbers_.emplace_back(key, 1.0), i_ += 4;
-            return;
-          }
-        if (s_.compare(i_, 5, "false") == 0)
-          {
-            numbers_.emplace_back(key, 0.0), i_ += 5;
-            return;
-          }
-        if (s_.compare(i_, 4, "null") == 0)
-          {
-            numbers_.emplace_back(key, std::nan("")), i_ += 4;
-            return;
-          }
-        std::size_t used = 0;
-        const double v = std::stod(s_.substr(i_, 40), &used);
-        numbers_.emplace_back(key, v);
-        i_ += used;
-      }
-
-      const std::string &s_;
-      std::size_t i_ = 0;
-      std::vector<std::pair<std::string, double>> &numbers_;
-      std::map<std::string, std::string> &strings_;
-    };
   } // namespace
 
   // ------------------------------------------------------------------------
@@ -275,9 +136,40 @@ namespace kolsky::scenes
             spec.vary.push_back(std::move(e));
             continue;
           }
+        if (s.subsections.size() == 1 && s.subsections.front() == "Rate fits")
+          {
+            SweepRateFits &fits = spec.rate_fits;
+            fits.requested = true;
+            if (s.entry == "Strain rate key")
+              fits.strain_rate_key = s.value;
+            else if (s.entry == "Strength key")
+              fits.strength_key = s.value;
+            else if (s.entry == "Static strength key")
+              fits.static_strength_key = s.value;
+            else if (s.entry == "Static results")
+              {
+                fits.static_results_line = s.line;
+                for (const std::string &item : split_list(s.value))
+                  {
+                    if (item.empty())
+                      throw core::InputError(where(s) + ": expected a comma-separated list of results folders");
+                    fs::path folder = item;
+                    if (folder.is_relative())
+                      folder = file.directory() / folder;
+                    fits.static_results.push_back(fs::absolute(folder).lexically_normal().string());
+                  }
+              }
+            else
+              throw core::InputError(file.name() + ":" + std::to_string(s.line) + ": '" + s.entry +
+                                     "' is not an entry of subsection Rate fits; expected Strain rate key, "
+                                     "Strength key, Static strength key or Static results");
+            if (s.value.empty())
+              throw core::InputError(where(s) + ": expected a value");
+            continue;
+          }
         if (!s.subsections.empty())
-          throw core::InputError(where(s) + ": a sweep file has only top-level entries and the subsection Vary "
-                                            "(doc/sweep.md)");
+          throw core::InputError(where(s) + ": a sweep file has only top-level entries and the subsections Vary "
+                                            "and Rate fits (doc/sweep.md)");
         if (s.entry == "Parameter file")
           {
             if (s.value.empty())
@@ -630,7 +522,7 @@ namespace kolsky::scenes
         return;
       try
         {
-          FlatJson(read_text(path), record.numbers, strings).parse();
+          io::flatten_json(read_text(path), record.numbers, strings);
         }
       catch (const std::exception &e)
         {
@@ -651,7 +543,7 @@ namespace kolsky::scenes
       std::map<std::string, std::string> strings;
       try
         {
-          FlatJson(text, numbers, strings).parse();
+          io::flatten_json(text, numbers, strings);
         }
       catch (const std::exception &)
         {
@@ -1050,6 +942,22 @@ namespace kolsky::scenes
           h5.write_text("/input/sweep.prm", read_text(spec.sweep_file));
           h5.write_text("/input/parameter_file", spec.parameter_file);
           h5.write_text("/input/parameters.prm", read_text(spec.parameter_file));
+          if (spec.rate_fits.requested)
+            {
+              // the paper's rate study over the finished cases
+              std::vector<analysis::RunFigures> dynamic;
+              for (const auto &r : records)
+                if (r.status == "finished")
+                  dynamic.emplace_back(r.numbers.begin(), r.numbers.end());
+              analysis::RateStudyKeys study_keys;
+              study_keys.strain_rate = spec.rate_fits.strain_rate_key;
+              study_keys.dynamic_strength = spec.rate_fits.strength_key;
+              study_keys.static_strength = spec.rate_fits.static_strength_key;
+              const analysis::RateStudy study =
+                analysis::fit_rate_study(dynamic, read_static_results(spec.rate_fits, std::cerr), study_keys);
+              write_rate_study(h5, study);
+              write_atomically(fs::path(spec.folder) / "fits.json", rate_study_json(study, spec.rate_fits));
+            }
           h5.flush();
         }
       }

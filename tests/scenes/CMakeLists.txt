@@ -238,4 +238,8 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
     COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:kolsky>
             ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep "${KOLSKY_MPIEXEC}")
   set_tests_properties(scene.sweep_resumes_and_spreads_over_ranks PROPERTIES TIMEOUT 600)
+  add_test(NAME scene.sweep_rate_fits_follow_the_table
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_rate_fits_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep_rate_fits)
+  set_tests_properties(scene.sweep_rate_fits_follow_the_table PROPERTIES TIMEOUT 300)
 endif()

@@ -75,4 +75,20 @@ namespace kolsky::analysis
   /// points or fewer than three distinct rates.
   FragmentSizeFit fit_fragment_size_law(const std::vector<double> &strain_rate, const std::vector<double> &d50);
 
+  /// y = intercept + slope ln(rate): the trend of a quantity over strain
+  /// rate where the paper gives no law (Weibull a and b, crack shares,
+  /// energies). Ordinary least squares; the standard errors are those of a
+  /// straight line with independent residuals.
+  struct LogTrendFit
+  {
+    double intercept = 0; // y at rate 1 /s
+    double slope = 0;     // change of y per e-fold of the rate
+    double intercept_error = 0, slope_error = 0;
+    FitQuality quality;
+    double evaluate(double rate) const;
+  };
+  /// Throws std::invalid_argument with fewer than two points or a rate that
+  /// is not positive; two points, or every point at one rate, give a caveat.
+  LogTrendFit fit_log_trend(const std::vector<double> &strain_rate, const std::vector<double> &y);
+
 } // namespace kolsky::analysis

@@ -14,6 +14,21 @@ namespace kolsky::scenes
     unsigned line = 0; ///< where the sweep file sets it
   };
 
+  /// A sweep file's `subsection Rate fits`: the paper's rate study over the
+  /// sweep's cases (analysis::fit_rate_study), with the static test's results
+  /// beside them.
+  struct SweepRateFits
+  {
+    bool requested = false;
+    std::string strain_rate_key = "strain_rate_secant_per_s";
+    std::string strength_key = "dynamic_tensile_strength_Pa";
+    std::string static_strength_key = "static_tensile_strength_Pa";
+    /// results folders of the static test, absolute: each a run's folder
+    /// (summary.json) or a sweep's folder (its finished cases)
+    std::vector<std::string> static_results;
+    unsigned static_results_line = 0;
+  };
+
   /// What a sweep file (doc/sweep.md) asks: one scene file, the entries to
   /// vary and how their lists combine, the seeds, the folder.
   struct SweepSpec
@@ -26,6 +41,7 @@ namespace kolsky::scenes
     std::vector<SweepEntry> vary;
     SweepEntry seeds;            ///< entry = Seed entry; values empty without seeds
     unsigned jobs = 0;           ///< 0: the cores of this machine shared among its ranks
+    SweepRateFits rate_fits;
   };
 
   /// One case: its index in the sweep's order, its values (one a varied

@@ -183,3 +183,54 @@ TEST(Fragments, HistoryIsTheFragmentsOfTheBondsIntactAtEachTime)
     }
   EXPECT_GT(h.count[5], 10 * h.count[1]); // the lattice falls apart
 }
+
+TEST(Fits, LogTrendErrorsAreTheSpreadOverNoise)
+{
+  // a share falling by 0.1 per e-fold of the rate, with noise of 0.02, at the
+  // paper's rates with two seeds each: the reported standard errors against
+  // the scatter of the estimates over 400 draws
+  const LogTrendFit truth{0.7, -0.1};
+  std::vector<double> rate;
+  for (double r : {5.7, 9.0, 12.5, 24.3, 41.0})
+    rate.push_back(r), rate.push_back(r);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> noise(0, 0.02);
+  const int draws = 400;
+  double sum = 0, sum2 = 0, error = 0;
+  int covered = 0;
+  for (int n = 0; n < draws; ++n)
+    {
+      std::vector<double> y;
+      for (const double r : rate)
+        y.push_back(truth.evaluate(r) + noise(rng));
+      const auto fit = fit_log_trend(rate, y);
+      ASSERT_TRUE(fit.quality.supported()) << fit.quality.caveat;
+      sum += fit.slope, sum2 += fit.slope * fit.slope, error += fit.slope_error;
+      covered += std::abs(fit.slope - truth.slope) < 2 * fit.slope_error;
+    }
+  const double spread = std::sqrt(sum2 / draws - std::pow(sum / draws, 2));
+  EXPECT_NEAR(error / draws / spread, 1.0, 0.15);
+  EXPECT_NEAR(sum / draws, truth.slope, 3 * spread / std::sqrt(draws));
+  EXPECT_GT(covered, 0.88 * draws); // t with 8 dof: 92 % within 2 standard errors
+  // without noise the line is recovered exactly
+  std::vector<double> exact;
+  for (const double r : rate)
+    exact.push_back(truth.evaluate(r));
+  const auto fit = fit_log_trend(rate, exact);
+  EXPECT_NEAR(fit.slope, truth.slope, 1e-12);
+  EXPECT_NEAR(fit.intercept, truth.intercept, 1e-12);
+}
+
+TEST(Fits, LogTrendSaysWhenItCannotGiveATrend)
+{
+  const auto two = fit_log_trend({5.7, 41.0}, {0.5, 0.3});
+  EXPECT_FALSE(two.quality.supported());
+  EXPECT_NE(two.quality.caveat.find("exactly"), std::string::npos) << two.quality.caveat;
+  EXPECT_NEAR(two.slope, -0.2 / std::log(41.0 / 5.7), 1e-12);
+  const auto one_rate = fit_log_trend({9.0, 9.0, 9.0}, {0.5, 0.52, 0.48});
+  EXPECT_FALSE(one_rate.quality.supported());
+  EXPECT_NE(one_rate.quality.caveat.find("one strain rate"), std::string::npos) << one_rate.quality.caveat;
+  EXPECT_NEAR(one_rate.intercept, 0.5, 1e-12);
+  EXPECT_THROW(fit_log_trend({9.0}, {0.5}), std::invalid_argument);
+  EXPECT_THROW(fit_log_trend({0.0, 9.0, 12.0}, {0.5, 0.4, 0.3}), std::invalid_argument);
+}
