@@ -153,10 +153,8 @@ namespace kolsky::scenes
                   {
                     if (item.empty())
                       throw core::InputError(where(s) + ": expected a comma-separated list of results folders");
-                    fs::path folder = item;
-                    if (folder.is_relative())
-                      folder = file.directory() / folder;
-                    fits.static_results.push_back(fs::absolute(folder).lexically_normal().string());
+                    // results folders, like Folder, are relative to the working directory
+                    fits.static_results.push_back(fs::absolute(item).lexically_normal().string());
                   }
               }
             else
