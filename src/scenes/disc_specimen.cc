@@ -179,6 +179,14 @@ namespace kolsky::scenes
       S.set("fragments.d50_m3", fragments.d50);
       ctx.results.write_vector("/dem/fragments/sorted_size", fragments.sorted_size, "m^3");
       ctx.results.write_vector("/dem/fragments/passing_fraction", fragments.passing_fraction, "1");
+      // The particles at the end with their fragment, for a map of the fragments (kolsky report).
+      const auto &p = model.particles();
+      ctx.results.write_vector("/dem/fragments/particle_x", p.x, "m");
+      ctx.results.write_vector("/dem/fragments/particle_y", p.y, "m");
+      ctx.results.write_vector("/dem/fragments/particle_radius", p.radius, "m");
+      ctx.results.write_vector("/dem/fragments/fragment_of",
+                               std::vector<std::int64_t>(fragments.fragment_of.begin(), fragments.fragment_of.end()),
+                               "1");
 
       std::vector<std::uint32_t> first_particle, second_particle;
       for (const auto &crack : model.cracks())

@@ -602,6 +602,7 @@ namespace kolsky::scenes
                                                         {"time_from_arrival", "s"},
                                                         {"force_incident_face", "N"},
                                                         {"force_transmitted_face", "N"},
+                                                        {"face_stress", "Pa"},
                                                         {"kinetic_translational", "J"},
                                                         {"kinetic_rotational", "J"},
                                                         {"strain_linear", "J"},
@@ -900,7 +901,9 @@ namespace kolsky::scenes
       const double residual = e.residual();
       check_dem_state(e, std::isfinite(f_in) && std::isfinite(f_out), s_.integration.energy_growth_limit, t,
                       1e-3 * incident_wave_energy_);
-      dem_series_->append({t, t - t_arrival_, f_in, f_out, e.kinetic_translational, e.kinetic_rotational,
+      // the faces' forces as eq. 3 reads the bars' (2 P / (pi D t), P their mean)
+      const double face_stress = (f_in + f_out) / (M_PI * diameter_ * thickness_);
+      dem_series_->append({t, t - t_arrival_, f_in, f_out, face_stress, e.kinetic_translational, e.kinetic_rotational,
                            e.strain_linear, e.strain_bond, e.slip_work, e.local_damping_work + e.viscous_damping_work,
                            e.broken_bond_energy, coupled_->work_on_specimen(0), coupled_->work_on_specimen(1), residual,
                            double(crack_counts_[0]), double(crack_counts_[1]), double(crack_counts_[2]),
