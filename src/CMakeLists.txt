@@ -33,3 +33,10 @@ if(TARGET kolsky_scenes)
   endif()
   kolsky_setup_target(kolsky)
 endif()
+
+# `cmake --install`: the executable and the report script it starts
+# (found at <prefix>/share/kolsky beside <prefix>/bin).
+if(TARGET kolsky)
+  install(TARGETS kolsky RUNTIME DESTINATION bin)
+  install(FILES ${CMAKE_SOURCE_DIR}/tools/kolsky_report.py DESTINATION share/kolsky)
+endif()

@@ -3,6 +3,7 @@
 #include <kolsky/core/input_error.h>
 #include <kolsky/io/results_file.h>
 #include <kolsky/scenes/frame.h>
+#include <kolsky/scenes/report.h>
 #include <kolsky/scenes/sweep.h>
 #include <kolsky/version.h>
 
@@ -39,6 +40,8 @@ namespace
         << "  kolsky sweep SWEEP.prm [--jobs N] [--validate] one scene over lists of values and seeds, several\n"
         << "                                                 cases at once (and over MPI ranks under mpirun);\n"
         << "                                                 resumes when run again (doc/sweep.md)\n"
+        << "  kolsky report RESULTS [--out DIR] [--x KEY]    figures and an HTML page of a run's or a sweep's\n"
+        << "                                                 results (default DIR: RESULTS/report; doc/report.md)\n"
         << "  kolsky csv RUN.h5 SERIES [OUT.csv]             a time series of run.h5 as CSV\n"
         << "  kolsky analyze-shpb RECORD.csv SETUP.prm [--set ...]\n"
         << "                                                 three-wave analysis of recorded gauge signals\n"
@@ -260,6 +263,8 @@ int main(int argc, char **argv)
     return export_csv(args);
   if (first == "sweep")
     return kolsky::scenes::run_sweep(argc, argv);
+  if (first == "report")
+    return kolsky::scenes::run_report(argc, argv);
   if (first == "bench")
     return bench(args);
 

@@ -1,6 +1,6 @@
 # kolsky_scene(NAME <scene> SOURCES ... MODULES ...): a scene is compiled in
 # when every module it uses is built; scene_list.cc then lists it.
-set(scene_sources scene.cc scene_list.cc frame.cc sweep.cc)
+set(scene_sources scene.cc scene_list.cc frame.cc sweep.cc report.cc)
 set(scene_modules kolsky_core kolsky_io)
 set(scene_definitions "")
 macro(kolsky_scene)
@@ -31,6 +31,27 @@ kolsky_add_module(NAME scenes SOURCES ${scene_sources} DEPENDS ${scene_modules})
 if(TARGET kolsky_scenes)
   target_compile_definitions(kolsky_scenes PRIVATE ${scene_definitions})
   add_dependencies(kolsky_scenes kolsky_version_header)
+  # `kolsky report` draws with Python: the first python3 (Debian's in
+  # /usr/bin first) that imports numpy, h5py and matplotlib. Without one it
+  # still builds; the report then names the Debian package to install.
+  find_program(KOLSKY_REPORT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT KOLSKY_REPORT_PYTHON)
+    find_program(KOLSKY_REPORT_PYTHON NAMES python3)
+  endif()
+  if(KOLSKY_REPORT_PYTHON)
+    execute_process(COMMAND ${KOLSKY_REPORT_PYTHON} -c "import numpy, h5py, matplotlib"
+                    RESULT_VARIABLE _report_modules OUTPUT_QUIET ERROR_QUIET)
+    if(NOT _report_modules EQUAL 0)
+      message(STATUS "kolsky report: ${KOLSKY_REPORT_PYTHON} lacks numpy, h5py or matplotlib "
+                     "(install python3-numpy python3-h5py python3-matplotlib)")
+    endif()
+  else()
+    set(KOLSKY_REPORT_PYTHON /usr/bin/python3)
+    message(STATUS "kolsky report: no python3 found (install python3)")
+  endif()
+  target_compile_definitions(kolsky_scenes PRIVATE
+    KOLSKY_REPORT_PYTHON="${KOLSKY_REPORT_PYTHON}"
+    KOLSKY_REPORT_SCRIPT="${CMAKE_SOURCE_DIR}/tools/kolsky_report.py")
   message(STATUS "Kolsky scenes: ${KOLSKY_SCENES}")
 else()
   set(KOLSKY_SCENES "" CACHE INTERNAL "")

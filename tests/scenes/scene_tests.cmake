@@ -22,3 +22,14 @@ kolsky_scene_test(NAME shpb_particle_bars_in_contact SCENE shpb)
 kolsky_scene_test(NAME shpb_energy_guard_spares_the_first_contacts SCENE shpb PRM ${CMAKE_CURRENT_SOURCE_DIR}/shpb_flattened.prm)
 kolsky_scene_test(NAME shpb_fem2d_faces_bend SCENE shpb PRM ${CMAKE_CURRENT_SOURCE_DIR}/shpb_splitting.prm)
 kolsky_scene_test(NAME uniaxial_compression SCENE uniaxial_compression)
+
+# kolsky report: every figure a run and a rate sweep support (shpb_splitting
+# with snapshots, two amplitudes; a fits.json written by the test), a bar
+# sweep's changing keys, the page's links, and folders it refuses.
+if(shpb IN_LIST KOLSKY_SCENES AND bar_wave IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.report_of_a_run_and_of_sweeps
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/shpb_splitting.prm ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm
+            ${CMAKE_SOURCE_DIR}/tools/kolsky_report.py ${CMAKE_CURRENT_BINARY_DIR}/report)
+  set_tests_properties(scene.report_of_a_run_and_of_sweeps PROPERTIES TIMEOUT 600)
+endif()
