@@ -54,6 +54,7 @@ US = 1e6  # s -> us on the time axes
 # sweep's points. "static" is its Brazilian test, drawn at rate 0.
 PAPER = {
     'dif': {'law': (5.0, 0.78)},  # DIF = 1 + (rate / 5.0)^0.78 (eq. 16)
+    'strength_MPa': [(0.0, 13.3), (9.0, 29.5)],  # its static Brazilian strength; Test 1
     'd50_mm3': [(0.0, 104.4), (41.0, 11.2)],
     'weibull_a_us': [(5.7, 86.0), (41.0, 41.0)],
     'weibull_b': [(5.7, 8.5), (41.0, 5.3)],
@@ -704,8 +705,8 @@ MARKERS = 'osD^vP*X'
 
 # (figure, y columns [(key, label, scale)], y label, fit names, paper drawing, log y)
 RATE_FIGURES = [
-    ('strength.png', [('dynamic_tensile_strength_Pa', 'dynamic tensile strength', 1e-6)], 'strength (MPa)', [], None,
-     False),
+    ('strength.png', [('dynamic_tensile_strength_Pa', 'dynamic tensile strength', 1e-6)], 'strength (MPa)', [],
+     [('strength_MPa', 'static Brazilian and Test 1 strengths', 0)], False),
     ('d50.png', [('fragments.d50_m3', 'd50', 1e9)], 'd50 (mm^3)', ['d50'], [('d50_mm3', 'd50', 0)], True),
     ('weibull_a.png', [('damage.weibull_a_s', 'Weibull a', 1e6)], 'Weibull a (us)', ['weibull_a'],
      [('weibull_a_us', 'a', 0)], False),
