@@ -767,8 +767,11 @@ def sweep_rate_figures(sweep, page, xkey, x, fits_usable):
                                                 '(sigma_td over the static strength), the paper\'s eq. 16 beside.'))
     else:
         plt.close(fig)
-        page.skip('dif.png', 'DIF needs the static strength: the sweep\'s fits.json "dif" gives its points, and '
-                             'this sweep has no fits.json with one')
+        if sweep.fits is not None and not fits_usable:
+            why = f'fits.json\'s "dif" is against {sweep.fits.get("x_key")}, the figures against {xkey}'
+        else:
+            why = 'DIF needs the static strength, which the sweep\'s fits.json "dif" supplies; this sweep has none'
+        page.skip('dif.png', why)
     for name, ys, ylabel, fit_names, paper, logy in RATE_FIGURES:
         present = [(k, label, scale, sweep.column(k)) for k, label, scale in ys]
         present = [p for p in present if p[3] is not None]
