@@ -1,3 +1,3 @@
 kolsky_add_module(NAME io
-  SOURCES results_file.cc results_folder.cc summary.cc vtu.cc
+  SOURCES results_file.cc results_folder.cc summary.cc vtu.cc pvd.cc
   DEPENDS kolsky::hdf5)

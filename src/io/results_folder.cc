@@ -50,7 +50,8 @@ namespace kolsky::io
       static const std::set<std::string> fixed = {"run.h5",           "run.h5.partial",       "summary.json",
                                                   "summary.json.partial", "specimen_minerals.png", "specimen_grains.png",
                                                   "image_minerals.png", "image_grains.png"};
-      return fixed.count(name) || csv_files.count(name) || ends_with(name, ".vtu") ||
+      return fixed.count(name) || csv_files.count(name) || ends_with(name, ".vtu") || ends_with(name, ".pvd") ||
+             ends_with(name, ".vtu.partial") || ends_with(name, ".pvd.partial") ||
              name.find("checkpoint") != std::string::npos;
     }
   } // namespace

@@ -1,5 +1,6 @@
 #include <kolsky/io/vtu.h>
 
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <stdexcept>
@@ -21,13 +22,17 @@ namespace kolsky::io
     for (const auto &[name, v] : c.tensors)
       check(name, v.size(), 3);
 
-    std::ofstream out(path);
+    // Written under another name and renamed, so that a file of this name
+    // is always whole (a series index lists it once it exists).
+    const std::string partial = path + ".partial";
+    std::ofstream out(partial);
     if (!out)
-      throw std::runtime_error("cannot write '" + path + "'");
+      throw std::runtime_error("cannot write '" + partial + "'");
     out << std::setprecision(9);
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
         << "<UnstructuredGrid>\n<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">"
-        << time << "</DataArray></FieldData>\n"
+        // all 17 digits: the time the series index lists, to the bit
+        << std::setprecision(17) << time << std::setprecision(9) << "</DataArray></FieldData>\n"
         << "<Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n << "\">\n<Points>\n"
         << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < n; ++i)
@@ -65,7 +70,10 @@ namespace kolsky::io
         out << "</DataArray>\n";
       }
     out << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+    out.close();
     if (!out)
-      throw std::runtime_error("writing '" + path + "' failed");
+      throw std::runtime_error("writing '" + partial + "' failed (disk full?)");
+    if (std::rename(partial.c_str(), path.c_str()) != 0)
+      throw std::runtime_error("cannot rename '" + partial + "' to '" + path + "'");
   }
 } // namespace kolsky::io

@@ -53,7 +53,7 @@ namespace kolsky::io
 
   /// The files an earlier run left in `folder` (not in its subfolders):
   /// run.h5, summary.json and their partial forms, checkpoints, VTU
-  /// snapshots, specimen maps, and <series>.csv for every name in `series`
+  /// snapshots and their .pvd indexes, specimen maps, and <series>.csv for every name in `series`
   /// or in the earlier run.h5. Other files are the user's and are not listed.
   std::vector<std::filesystem::path> earlier_run_files(const std::filesystem::path &folder,
                                                        const std::vector<std::string> &series);
