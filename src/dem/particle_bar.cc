@@ -615,21 +615,61 @@ namespace kolsky::dem
     return det > 0.0 ? (sxu * syy - syu * sxy) / det : sxu / sxx;
   }
 
+  namespace
+  {
+    /// Branch (+-r, 0) times the axial force on disk p over r: the normal
+    /// force of each horizontal pair it is in. The disk's axial stress is
+    /// r / ((2r)^2 t) times this.
+    double axial_pair_forces(const PairLaw &law, const std::vector<double> &ux, std::size_t p, std::size_t ny,
+                             std::size_t nx)
+    {
+      const std::size_t c = p / ny;
+      double sum = 0.0;
+      if (c + 1 < nx)
+        sum += law.normal(ux[p + ny] - ux[p]);
+      if (c > 0)
+        sum += law.normal(ux[p] - ux[p - ny]);
+      return sum;
+    }
+  } // namespace
+
+  std::vector<double> ParticleBar::axial_stress() const
+  {
+    const PairLaw law = pair_law(lattice_);
+    const double r = layout_.radius;
+    std::vector<double> stress(ux_.size());
+    for (std::size_t p = 0; p < stress.size(); ++p)
+      stress[p] = axial_pair_forces(law, ux_, p, layout_.rows, layout_.columns) * r / (4.0 * r * r * settings_.thickness);
+    return stress;
+  }
+
+  io::PointCloud ParticleBar::field_cloud(double x0) const
+  {
+    io::PointCloud cloud;
+    const std::size_t n = particle_count();
+    std::vector<double> u(n), v(n), radius(n, layout_.radius);
+    cloud.x.resize(n);
+    cloud.y.resize(n);
+    for (unsigned c = 0; c < columns(); ++c)
+      for (unsigned j = 0; j < rows(); ++j)
+        {
+          const std::size_t i = index(c, j);
+          cloud.x[i] = x0 + site_x(c) + ux_[i];
+          cloud.y[i] = site_y(j) + uy_[i];
+          u[i] = ux_[i];
+          v[i] = velocity(i)[0];
+        }
+    cloud.scalars = {{"radius", radius}, {"axial_displacement", u}, {"axial_velocity", v}, {"axial_stress", axial_stress()}};
+    return cloud;
+  }
+
   double ParticleBar::gauge_stress(unsigned gi) const
   {
     const ParticleBarGauge &g = gauges_.at(gi);
     const PairLaw law = pair_law(lattice_);
-    const std::size_t ny = layout_.rows, nx = layout_.columns;
     double sum = 0.0;
     for (std::uint32_t p : g.members)
-      {
-        const std::size_t c = p / ny;
-        // branch (+-r, 0) times the axial force on the disk: r F_n of each horizontal pair
-        if (c + 1 < nx)
-          sum += law.normal(ux_[p + ny] - ux_[p]);
-        if (c > 0)
-          sum += law.normal(ux_[p] - ux_[p - ny]);
-      }
+      sum += axial_pair_forces(law, ux_, p, layout_.rows, layout_.columns);
     const double r = layout_.radius;
     return sum * r / (double(g.members.size()) * 4.0 * r * r * settings_.thickness);
   }

@@ -204,4 +204,25 @@ namespace kolsky::fem
   std::array<double, 2> Bar::dof_point(unsigned i) const { return mesh_->points.at(i); }
   unsigned Bar::dof_component(unsigned i) const { return mesh_->component.at(i); }
   bool Bar::dof_constrained(unsigned i) const { return mesh_->constrained.at(i); }
+  std::vector<double> Bar::nodal_axial_strain() const { return mesh_->nodal_axial_strain(state_->u); }
+
+  io::PointCloud Bar::field_cloud(double x0) const
+  {
+    const std::vector<double> strain = nodal_axial_strain();
+    io::PointCloud cloud;
+    std::vector<double> u, v, eps, sigma;
+    for (unsigned i = 0; i < n_dofs(); ++i)
+      if (dof_component(i) == 0)
+        {
+          const auto point = dof_point(i);
+          cloud.x.push_back(x0 + point[0]);
+          cloud.y.push_back(point[1]);
+          u.push_back(state_->u[i]);
+          v.push_back(state_->v[i]);
+          eps.push_back(strain[i]);
+          sigma.push_back(settings_.youngs_modulus * strain[i]);
+        }
+    cloud.scalars = {{"axial_displacement", u}, {"axial_velocity", v}, {"axial_strain", eps}, {"axial_stress", sigma}};
+    return cloud;
+  }
 } // namespace kolsky::fem

@@ -61,6 +61,7 @@ namespace kolsky::fem
     public:
       explicit MeshedBar(const BarSettings &s);
       Stencil locate(double x, double lateral) const override;
+      std::vector<double> nodal_axial_strain(const Vector<double> &u) const override;
 
     private:
       void make_mesh();
@@ -490,6 +491,38 @@ namespace kolsky::fem
             st.dx.push_back(fv.shape_grad(i, 0)[0]);
           }
       return st;
+    }
+
+    template <int dim>
+    std::vector<double> MeshedBar<dim>::nodal_axial_strain(const Vector<double> &u) const
+    {
+      // The gradient is continuous inside a cell and jumps across cells: a
+      // node's value averages the cells it belongs to.
+      const Quadrature<dim> nodes(fe_->get_unit_support_points());
+      FEValues<dim> fv(mapping_, *fe_, nodes, update_gradients);
+      const unsigned n_local = fe_->n_dofs_per_cell();
+      std::vector<types::global_dof_index> dofs(n_local);
+      std::vector<double> sum(u.size(), 0.0), cells(u.size(), 0.0);
+      for (const auto &cell : dof_handler_.active_cell_iterators())
+        {
+          fv.reinit(cell);
+          cell->get_dof_indices(dofs);
+          for (unsigned q = 0; q < n_local; ++q)
+            {
+              if (local_component_[q] != 0)
+                continue;
+              double gradient = 0.0;
+              for (unsigned j = 0; j < n_local; ++j)
+                if (local_component_[j] == 0)
+                  gradient += u[dofs[j]] * fv.shape_grad_component(j, q, 0)[0];
+              sum[dofs[q]] += gradient;
+              cells[dofs[q]] += 1.0;
+            }
+        }
+      for (std::size_t i = 0; i < sum.size(); ++i)
+        if (cells[i] > 0)
+          sum[i] /= cells[i];
+      return sum;
     }
   } // namespace
 

@@ -35,6 +35,10 @@ namespace kolsky::fem
     };
     virtual Stencil locate(double x, double lateral) const = 0;
 
+    /// du_x/dx of the displacement `u` at every axial dof's node, the mean of
+    /// the cells that share the node (0 at lateral dofs).
+    virtual std::vector<double> nodal_axial_strain(const dealii::Vector<double> &u) const = 0;
+
     /// dst = K src with the operator in use.
     void apply_stiffness(const dealii::Vector<double> &src, dealii::Vector<double> &dst) const
     {

@@ -19,6 +19,7 @@
 // zero, so skipping changes no bit.
 
 #include <kolsky/dem/square_lattice.h>
+#include <kolsky/io/vtu.h>
 
 #include <array>
 #include <cstddef>
@@ -183,6 +184,13 @@ namespace kolsky::dem
     /// Axial stress of the circle, (1/V) sum over its disks of branch x force
     /// (tension positive), V the lattice cells' volume (2r)^2 t each, Pa.
     double gauge_stress(unsigned g) const;
+    /// The same stress of every disk alone, (1/V) branch x force over its
+    /// own cell V = (2r)^2 t, Pa, by disk index (a snapshot's field).
+    std::vector<double> axial_stress() const;
+    /// The disks where they are now (the bar's x = 0 end at global `x0`)
+    /// with radius (m), axial_displacement (m), axial_velocity (m/s) and
+    /// axial_stress (Pa, tension positive): a snapshot's point cloud.
+    io::PointCloud field_cloud(double x0) const;
     /// Mean axial velocity of the circle's disks, m/s.
     double gauge_velocity(unsigned g) const;
 

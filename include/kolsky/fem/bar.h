@@ -2,6 +2,7 @@
 
 #include <kolsky/fem/face_trace.h>
 #include <kolsky/fem/pulse.h>
+#include <kolsky/io/vtu.h>
 
 #include <deal.II/lac/vector.h>
 
@@ -261,6 +262,15 @@ namespace kolsky::fem
     /// Support point (x, y-or-r) and vector component (0 axial, 1 lateral) of a dof.
     std::array<double, 2> dof_point(unsigned i) const;
     unsigned dof_component(unsigned i) const;
+    /// Axial strain du_x/dx at each dof's node (the mean over the cells that
+    /// share it; 0 at lateral dofs), tension positive: the field a snapshot
+    /// of the bar shows.
+    std::vector<double> nodal_axial_strain() const;
+    /// The bar's nodes (the axial dofs' points, x shifted by `x0`) with
+    /// axial_displacement (m), axial_velocity (m/s), axial_strain and
+    /// axial_stress = E axial_strain (Pa, tension positive, the stress a
+    /// gauge reads): a snapshot's point cloud.
+    io::PointCloud field_cloud(double x0) const;
     /// Dofs held at zero (u_r on the axis, fixed ends).
     bool dof_constrained(unsigned i) const;
 

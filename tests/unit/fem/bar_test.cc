@@ -277,3 +277,36 @@ TEST(Bar, ElementSizeWhoseCellCountOverflowsIsRefused)
   EXPECT_DOUBLE_EQ(bar_cell_count(strip).along, 500);
   EXPECT_DOUBLE_EQ(bar_cell_count(strip).across, 10);
 }
+
+// A displacement the elements hold exactly has its exact gradient at every
+// node: u_x = x^2 in order-2 elements gives du_x/dx = 2x, from either cell
+// at a shared node, in the rod and in the strip (u_x the same across it).
+TEST(Bar, NodalStrainOfAnExactQuadraticIsItsGradient)
+{
+  for (const BarModel model : {BarModel::fem1d, BarModel::fem2d})
+    {
+      BarSettings s = rod(0.2, 0.01, 2);
+      s.model = model;
+      Bar bar(s);
+      for (unsigned i = 0; i < bar.n_dofs(); ++i)
+        {
+          const double x = bar.dof_point(i)[0];
+          bar.displacement()[i] = bar.dof_component(i) == 0 ? x * x : 0.0;
+        }
+      const std::vector<double> strain = bar.nodal_axial_strain();
+      const kolsky::io::PointCloud cloud = bar.field_cloud(1.0);
+      std::size_t axial = 0;
+      for (unsigned i = 0; i < bar.n_dofs(); ++i)
+        if (bar.dof_component(i) == 0)
+          {
+            const double x = bar.dof_point(i)[0];
+            EXPECT_NEAR(strain[i], 2 * x, 1e-12) << to_string(model) << " node at x = " << x;
+            EXPECT_DOUBLE_EQ(cloud.x[axial], 1.0 + x);
+            ++axial;
+          }
+      ASSERT_EQ(cloud.x.size(), axial);
+      ASSERT_EQ(cloud.scalars.back().first, "axial_stress");
+      for (std::size_t k = 0; k < axial; ++k)
+        EXPECT_NEAR(cloud.scalars.back().second[k], s.youngs_modulus * 2 * (cloud.x[k] - 1.0), 1e-12 * s.youngs_modulus);
+    }
+}
