@@ -12,6 +12,7 @@
 #include <kolsky/scenes/bar_choice.h>
 #include <kolsky/scenes/bar_wave.h>
 #include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/snapshots.h>
 #include <kolsky/scenes/time_loop.h>
 
 #include <algorithm>
@@ -95,6 +96,11 @@ namespace kolsky::scenes
           declare_time_step(prm);
           prm.declare("Sample every", "1", Integer(1), "Record the gauges every this many steps.");
         }
+        {
+          auto s = prm.subsection("Fields");
+          SnapshotRequest::declare(prm, "from the start of the run",
+                                   "the bar's nodes or disks with their axial displacement, velocity and stress (bar)");
+        }
       }
 
       void parse_parameters(const core::ParameterSet &prm) override
@@ -161,6 +167,10 @@ namespace kolsky::scenes
           sample_every_ = unsigned(prm.get_integer("Sample every"));
           time_step_location_ = prm.location("Time step");
         }
+        {
+          auto s = prm.subsection("Fields");
+          snapshots_.parse(prm);
+        }
       }
 
       void run(RunContext &context) override;
@@ -184,6 +194,7 @@ namespace kolsky::scenes
       double end_time_ = 0.0, time_step_ = 0.0;
       unsigned sample_every_ = 1;
       std::string time_step_location_;
+      SnapshotRequest snapshots_;
 
       friend class BarWaveRun;
     };
@@ -220,6 +231,8 @@ namespace kolsky::scenes
       virtual double wave_speed(bool compression) const = 0;
       virtual double modulus(bool compression) const = 0;
       virtual std::string theory_name() const = 0;
+      /// The bar's fields for a snapshot (fem::Bar, dem::ParticleBar field_cloud).
+      virtual io::PointCloud field_cloud() const = 0;
       /// Whether the model's theory differs from rod theory.
       virtual bool dispersive() const = 0;
       /// A strain history at x = 0 carried a distance down the bar by the
@@ -323,6 +336,7 @@ namespace kolsky::scenes
       double wave_speed(bool) const override { return bar_->c0(); }
       double modulus(bool) const override { return bar_->settings().youngs_modulus; }
       std::string theory_name() const override { return fem::to_string(curve_->relation()); }
+      io::PointCloud field_cloud() const override { return bar_->field_cloud(0.0); }
       std::vector<double> model_theory(const std::vector<double> &source, double dts, double distance, double,
                                        bool) const override
       {
@@ -397,6 +411,7 @@ namespace kolsky::scenes
         return bar_.lattice().youngs_modulus(compression, bar_.settings().thickness);
       }
       std::string theory_name() const override { return "square lattice chain"; }
+      io::PointCloud field_cloud() const override { return bar_.field_cloud(0.0); }
       bool dispersive() const override { return true; }
       const std::string &layout_note() const { return bar_.layout().note; }
       std::vector<double> model_theory(const std::vector<double> &source, double dts, double distance,
@@ -545,6 +560,9 @@ namespace kolsky::scenes
         "energy", {{"time", "s"}, {"kinetic", "J"}, {"strain", "J"}, {"dashpot_absorbed", "J"},
                    {"external_work", "J"}});
       n_steps_ = (unsigned long)std::ceil(t_end_ / dt_ - 1e-9);
+      Snapshots snapshots(s_.snapshots_, ctx_.output_folder);
+      snapshots.add_series("bar",
+                           [this](const std::string &path, double t) { io::write_vtu(path, bar_->field_cloud(), t); });
       TimeLoop loop(ctx_, "bar_wave", t_end_);
       Phase phase;
       phase.name = striker_ ? "striker and bar" : "pulse in the bar";
@@ -555,8 +573,10 @@ namespace kolsky::scenes
                         [this](double t) {
                           if ((steps_ - 1) % 200 == 0)
                             guard_energy(t);
-                        }};
+                        },
+                        [&snapshots](double t) { snapshots.sample(t); }};
       loop.run(phase);
+      ctx_.summary.set("fields.snapshots", std::size_t(snapshots.taken()));
       wall_ = std::chrono::duration<double>(clock_type::now() - wall_start_).count();
     }
 

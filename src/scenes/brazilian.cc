@@ -10,6 +10,7 @@
 #include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/particle_snapshots.h>
 #include <kolsky/scenes/restart.h>
 #include <kolsky/scenes/time_loop.h>
 
@@ -93,6 +94,7 @@ namespace kolsky::scenes
       RestartIdentity identity;
       std::shared_ptr<const core::Checkpoint> restart_checkpoint; // read and checked at parse time
       std::string restart_entry; // "FILE:LINE: Checkpoints/Restart from = '...'" for later refusals
+      SnapshotRequest snapshots;
     };
 
     class PlatenTestScene : public Scene
@@ -159,6 +161,10 @@ namespace kolsky::scenes
                     "(but for Output, Threads, these two entries and the maximum time), checked with its header "
                     "and checksum before the run starts. The specimen is built again, then takes the saved state.");
       }
+      {
+        auto s = prm.subsection("Fields");
+        SnapshotRequest::declare(prm, "from the start of the loading", "the particles and the cracks so far");
+      }
     }
 
     void PlatenTestScene::parse_parameters(const core::ParameterSet &prm)
@@ -208,7 +214,14 @@ namespace kolsky::scenes
             s_.restart_checkpoint = std::make_shared<core::Checkpoint>(s_.identity.read(prm, "Restart from", s_.restart));
             s_.restart_entry = prm.location("Restart from") + ": " + prm.qualified("Restart from") + " = '" +
                                prm.get("Restart from") + "'";
+            for (const auto &file :
+                 Snapshots::files_of(*s_.restart_checkpoint, std::filesystem::path(s_.restart).parent_path()))
+              prm.keep_input_file(file);
           }
+      }
+      {
+        auto s = prm.subsection("Fields");
+        s_.snapshots.parse(prm);
       }
     }
 
@@ -223,6 +236,7 @@ namespace kolsky::scenes
         , S(ctx.summary)
         , uniaxial_(test == PlatenTest::uniaxial)
         , scene_(uniaxial_ ? "uniaxial_compression" : "brazilian")
+        , snapshots_(settings.snapshots, ctx.output_folder)
       {}
 
       void build_specimen();
@@ -251,6 +265,7 @@ namespace kolsky::scenes
       io::Summary &S;
       const bool uniaxial_;
       const std::string scene_;
+      Snapshots snapshots_;
 
       clock_type::time_point build_start_, analysis_start_;
       double build_seconds_ = 0, loop_seconds_ = 0;
@@ -319,6 +334,7 @@ namespace kolsky::scenes
                                (disc_.rectangle ? "rectangular block" : "disc") + "; the " + scene_ +
                                " scene loads a " + (uniaxial_ ? "block" : "disc"));
       model_ = disc_.model.get();
+      add_dem_series(snapshots_, *model_, 0.0);
       const double thickness = model_->thickness(), diameter = disc_.diameter;
       length_ = disc_.x_max - disc_.x_min;
       const double breadth = disc_.y_max - disc_.y_min;
@@ -380,6 +396,7 @@ namespace kolsky::scenes
       core::BinaryReader r = restore_dem_state(checkpoint, *model_, s_.restart_entry, "this specimen");
       scene_state(r, *this);
       r.expect_end();
+      snapshots_.restore(checkpoint, std::filesystem::path(s_.restart).parent_path());
       report_time_step();
       S.set("restart.from", s_.restart);
       S.set("restart.time_s", model_->time());
@@ -409,6 +426,7 @@ namespace kolsky::scenes
       core::BinaryWriter w;
       scene_state(w, *this);
       c.add("scene", w.bytes());
+      snapshots_.save(c);
       core::write_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string(), c);
     }
 
@@ -468,12 +486,13 @@ namespace kolsky::scenes
       closing.goes_on = [this](double t) { return !failed_ && t < s_.max_time; };
       closing.step = [this] { return step(); };
       closing.samplers = {[this](double t) {
-        if (t >= next_sample_ || failed_)
-          {
-            next_sample_ += s_.sample_interval;
-            record(t);
-          }
-      }};
+                            if (t >= next_sample_ || failed_)
+                              {
+                                next_sample_ += s_.sample_interval;
+                                record(t);
+                              }
+                          },
+                          [this](double t) { snapshots_.sample(t); }};
       if (s_.checkpoint_interval > 0)
         {
           if (!s_.restart_checkpoint)
@@ -610,6 +629,7 @@ namespace kolsky::scenes
       S.set("paper_static.ig_tension_share", paper_static::ig_tension_share);
       S.set("paper_static.tg_tension_share", paper_static::tg_tension_share);
       S.set("paper_static.d50_m3", paper_static::d50);
+      S.set("fields.snapshots", std::size_t(snapshots_.taken()));
       S.set("wall_time_s.specimen_build", build_seconds_);
       S.set("wall_time_s.dem", loop_seconds_);
       S.set("wall_time_s.analysis", std::chrono::duration<double>(clock_type::now() - analysis_start_).count());

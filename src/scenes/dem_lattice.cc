@@ -9,6 +9,7 @@
 #include <kolsky/scenes/dem_guards.h>
 #include <kolsky/scenes/dem_lattice.h>
 #include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/particle_snapshots.h>
 #include <kolsky/scenes/restart.h>
 #include <kolsky/scenes/time_loop.h>
 
@@ -94,6 +95,10 @@ namespace kolsky::scenes
                       "one of this scene with the same parameters (but for Output, Threads, these two entries and "
                       "the end time), checked with its header and checksum before the run starts.");
         }
+        {
+          auto s = prm.subsection("Fields");
+          SnapshotRequest::declare(prm, "from the start of the run", "the particles and the cracks so far");
+        }
       }
 
       void parse_parameters(const core::ParameterSet &prm_in) override
@@ -169,7 +174,13 @@ namespace kolsky::scenes
               restart_checkpoint_ = std::make_shared<core::Checkpoint>(identity_.read(prm, "Restart from", restart_));
               restart_entry_ = prm.location("Restart from") + ": " + prm.qualified("Restart from") + " = '" +
                                prm.get("Restart from") + "'";
+              for (const auto &file : Snapshots::files_of(*restart_checkpoint_, std::filesystem::path(restart_).parent_path()))
+                prm.keep_input_file(file);
             }
+        }
+        {
+          auto s = prm.subsection("Fields");
+          snapshots_.parse(prm);
         }
       }
 
@@ -195,6 +206,7 @@ namespace kolsky::scenes
       RestartIdentity identity_;
       std::shared_ptr<const core::Checkpoint> restart_checkpoint_; // read and checked at parse time
       std::string restart_entry_; // "FILE:LINE: DEM output/Restart from = '...'" for later refusals
+      SnapshotRequest snapshots_;
 
       friend class LatticeRun;
     };
@@ -207,6 +219,7 @@ namespace kolsky::scenes
       LatticeRun(const DemLatticeScene &scene, RunContext &ctx)
         : s_(scene)
         , ctx_(ctx)
+        , snapshots_(scene.snapshots_, ctx.output_folder)
       {}
 
       void build();
@@ -237,6 +250,7 @@ namespace kolsky::scenes
       std::size_t r_lo_ = 0, r_hi_ = 0, probe_ = 0;
       double h0_ = 0, width_ = 0;
       io::TimeSeries *energy_series_ = nullptr, *load_series_ = nullptr;
+      Snapshots snapshots_;
 
       // the response after the last step
       double f_top_ = 0, f_bottom_ = 0, stress_ = 0, strain_ = 0;
@@ -291,6 +305,7 @@ namespace kolsky::scenes
       l_ = s_.hex_ ? dem::add_hexagonal_lattice(*model_, s_.columns_, s_.rows_, s_.radius_, s_.density_)
                    : dem::add_square_lattice(*model_, s_.columns_, s_.rows_, s_.radius_, s_.density_);
       bonds_ = model_->bond_touching_pairs(1e-6 * s_.radius_, s_.params_, s_.seed_);
+      add_dem_series(snapshots_, *model_, 0.0);
     }
 
     void LatticeRun::apply_loading()
@@ -333,6 +348,7 @@ namespace kolsky::scenes
       core::BinaryReader r = restore_dem_state(checkpoint, *model_, s_.restart_entry_, "this lattice");
       scene_state(r, *this);
       r.expect_end();
+      snapshots_.restore(checkpoint, std::filesystem::path(s_.restart_).parent_path());
       ctx_.summary.set("restart.from", s_.restart_);
       ctx_.summary.set("restart.time_s", model_->time());
     }
@@ -355,6 +371,7 @@ namespace kolsky::scenes
       core::BinaryWriter w;
       scene_state(w, *this);
       c.add("scene", w.bytes());
+      snapshots_.save(c);
       core::write_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string(), c);
     }
 
@@ -431,6 +448,7 @@ namespace kolsky::scenes
           if (steps_ % 100 == 0)
             record(t);
         });
+      phase.samplers.push_back([this](double t) { snapshots_.sample(t); });
       phase.samplers.push_back([this](double) {
         if (s_.stop_after_failure_ && s_.loading_ != Loading::velocity_pulse && !model_->cracks().empty() &&
             stress_ < 0.5 * peak_stress_)
@@ -585,6 +603,7 @@ namespace kolsky::scenes
           s.set("pulse.wave_speed_m_per_s", distance / (probe_time_ - 0.5 * s_.pulse_t_));
           s.set("pulse.distance_m", distance);
         }
+      s.set("fields.snapshots", std::size_t(snapshots_.taken()));
       s.set("cracks.total", model.cracks().size());
       s.set("cracks.tension", model.cracks().size() - shear);
       s.set("cracks.shear", shear);

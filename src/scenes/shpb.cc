@@ -16,10 +16,10 @@
 #include <kolsky/fem/bar_input.h>
 #include <kolsky/fem/striker.h>
 #include <kolsky/grains/specimen_file.h>
-#include <kolsky/io/vtu.h>
 #include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
+#include <kolsky/scenes/particle_snapshots.h>
 #include <kolsky/scenes/restart.h>
 #include <kolsky/scenes/shpb.h>
 #include <kolsky/scenes/shpb_bars.h>
@@ -40,7 +40,6 @@ namespace kolsky::scenes
   {
     using dealii::Patterns::Anything;
     using dealii::Patterns::Double;
-    using dealii::Patterns::List;
     using clock_type = std::chrono::steady_clock;
 
     double seconds_since(clock_type::time_point t0)
@@ -79,7 +78,7 @@ namespace kolsky::scenes
       GaugeSettings gauges;
       double sample_interval = 0.1e-6, dem_interval = 1e-6;
       CrackPatternSettings crack_pattern;
-      std::vector<double> snapshots;
+      SnapshotRequest snapshots;
       analysis::ThreeWaveSetup setup;
       double checkpoint_interval = 0;
       std::string restart;
@@ -164,9 +163,8 @@ namespace kolsky::scenes
       }
       {
         auto s = prm.subsection("Fields");
-        prm.declare("Snapshot times", "", List(Double(0)),
-                    "Times after the incident front reaches the specimen at which particle and bar snapshots "
-                    "(VTU) are written, s; empty writes none.");
+        SnapshotRequest::declare(prm, "after the incident front reaches the specimen",
+                                 "the particles, the cracks so far and both bars (incident_bar, transmitted_bar)");
         prm.declare("DEM sample interval", "1e-6", Double(0),
                     "Interval of the DEM time series (energies, cracks, interface forces), s.");
       }
@@ -234,8 +232,7 @@ namespace kolsky::scenes
       }
       {
         auto s = prm.subsection("Fields");
-        s_.snapshots = prm.get_double_list("Snapshot times");
-        std::sort(s_.snapshots.begin(), s_.snapshots.end());
+        s_.snapshots.parse(prm);
         s_.dem_interval = prm.get_positive("DEM sample interval");
       }
       s_.crack_pattern.parse(prm);
@@ -265,6 +262,9 @@ namespace kolsky::scenes
             s_.restart_checkpoint = std::make_shared<core::Checkpoint>(s_.identity.read(prm, "Restart from", s_.restart));
             s_.restart_entry = prm.location("Restart from") + ": " + prm.qualified("Restart from") + " = '" +
                                prm.get("Restart from") + "'";
+            for (const auto &file :
+                 Snapshots::files_of(*s_.restart_checkpoint, std::filesystem::path(s_.restart).parent_path()))
+              prm.keep_input_file(file);
           }
       }
     }
@@ -296,6 +296,7 @@ namespace kolsky::scenes
       void plan_times();
       void couple();
       void open_series();
+      void open_snapshots();
       void restore(const core::Checkpoint &checkpoint);
       void run_phases();
       void analyse_waves();
@@ -326,8 +327,6 @@ namespace kolsky::scenes
       Phase coupled_phase();
       Phase bars_in_contact(const std::string &name, double until, bool sample_contact);
       void record_dem(double t);
-      void write_snapshots(unsigned index, double t);
-      void write_particle_snapshot(double t, unsigned index) const;
       void report_interfaces();
       void report_specimen_gauges(const CrackReport &crack_report);
       void report_elasticity(const CrackReport &crack_report);
@@ -377,7 +376,7 @@ namespace kolsky::scenes
       std::vector<double> sg_time_, face_time_, force_in_, force_out_;
       std::size_t crack_counts_[4] = {0, 0, 0, 0};
       std::size_t cracks_seen_ = 0;
-      unsigned snapshots_written_ = 0;
+      std::unique_ptr<Snapshots> snapshots_;
 
       // the results
       analysis::ThreeWaveResult waves_;
@@ -596,6 +595,7 @@ namespace kolsky::scenes
     {
       auto &gauge_series = ctx_.results.create_series("gauges", {{"time", "s"}, {"A", "1"}, {"B", "1"}});
       gauges_ = std::make_unique<UniformSampler>(gauge_series, s_.sample_interval);
+      open_snapshots();
       if (!with_specimen_)
         return;
       dem_series_ = &ctx_.results.create_series("dem", {{"time", "s"},
@@ -626,6 +626,22 @@ namespace kolsky::scenes
       sg_strain_xx_.resize(specimen_gauges_.size());
     }
 
+    /// The snapshot series on the clock of the front's arrival: the disc's
+    /// particles and cracks (their crack times on that clock too) and both
+    /// bars, each at its place along x.
+    void ShpbRun::open_snapshots()
+    {
+      snapshots_ = std::make_unique<Snapshots>(s_.snapshots, ctx_.output_folder);
+      if (with_specimen_)
+        add_dem_series(*snapshots_, *model_, t_wake_ - t_arrival_);
+      snapshots_->add_series("incident_bar", [this](const std::string &path, double t) {
+        incident_->write_snapshot(path, incident_origin_x_, t);
+      });
+      snapshots_->add_series("transmitted_bar", [this](const std::string &path, double t) {
+        transmitted_->write_snapshot(path, transmitted_origin_x_, t);
+      });
+    }
+
     /// Bars alone until the front nears the specimen; the bars and the disc
     /// coupled (or the bars in direct contact) while the specimen is
     /// simulated; then bars alone until the gauges have seen the faces'
@@ -640,6 +656,7 @@ namespace kolsky::scenes
       loop.add_sampler([this](double t) {
         gauges_->add(t, {incident_->gauge_strain(gauge_a_), transmitted_->gauge_strain(gauge_b_)});
       });
+      loop.add_sampler([this](double t) { snapshots_->sample(t - t_arrival_); });
       auto t0 = clock_type::now();
       if (!restored_)
         {
@@ -711,7 +728,7 @@ namespace kolsky::scenes
       for (std::uint64_t f = 0; f < faces; ++f)
         io.vec(run.last_face_positions_[f]);
       io.vec(run.sg_time_), io.vec(run.face_time_), io.vec(run.force_in_), io.vec(run.force_out_);
-      io.pod(run.crack_counts_), io.pod(run.cracks_seen_), io.pod(run.snapshots_written_);
+      io.pod(run.crack_counts_), io.pod(run.cracks_seen_);
       io.pod(run.largest_face_travel_);
     }
 
@@ -728,6 +745,7 @@ namespace kolsky::scenes
       transmitted_->save_state(w);
       coupled_->save_state(w);
       c.add("scene", w.bytes());
+      snapshots_->save(c);
       core::write_checkpoint((ctx_.output_folder / "dem_checkpoint.bin").string(), c);
     }
 
@@ -746,6 +764,7 @@ namespace kolsky::scenes
       transmitted_->restore_state(r);
       coupled_->restore_state(r);
       r.expect_end();
+      snapshots_->restore(checkpoint, std::filesystem::path(s_.restart).parent_path());
       restored_ = true;
       S.set("restart.from", s_.restart);
       S.set("restart.time_s", t_);
@@ -781,8 +800,8 @@ namespace kolsky::scenes
         coupled_->step(dt_coupled_);
         return t_ += dt_coupled_;
       };
-      // The clocks of the DEM rows and the snapshots are the run's own
-      // members, so that a checkpoint holds them.
+      // The clock of the DEM rows is the run's own member, so that a
+      // checkpoint holds it.
       phase.samplers = {[this](double t) { check_face_travel(t); },
                         [this](double t) {
                           if (t >= next_dem_sample_)
@@ -790,11 +809,6 @@ namespace kolsky::scenes
                               next_dem_sample_ += s_.dem_interval;
                               record_dem(t);
                             }
-                        },
-                        [this](double t) {
-                          while (snapshots_written_ < s_.snapshots.size() &&
-                                 t - t_arrival_ >= s_.snapshots[snapshots_written_])
-                            write_snapshots(snapshots_written_, t);
                         },
                         [this](double) { ctx_.results.flush_if_due(); }};
       phase.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
@@ -920,44 +934,6 @@ namespace kolsky::scenes
       face_time_.push_back(t - t_arrival_);
       force_in_.push_back(f_in);
       force_out_.push_back(f_out);
-    }
-
-    void ShpbRun::write_snapshots(unsigned index, double t)
-    {
-      const std::string n = std::to_string(index);
-      incident_->write_snapshot((ctx_.output_folder / ("incident_bar_" + n + ".vtu")).string(), incident_origin_x_, t);
-      transmitted_->write_snapshot((ctx_.output_folder / ("transmitted_bar_" + n + ".vtu")).string(),
-                                   transmitted_origin_x_, t);
-      write_particle_snapshot(t, index);
-      snapshots_written_ = index + 1;
-    }
-
-    void ShpbRun::write_particle_snapshot(double t, unsigned index) const
-    {
-      const auto &p = model_->particles();
-      io::PointCloud cloud;
-      cloud.x = p.x;
-      cloud.y = p.y;
-      std::vector<double> grain(p.size()), mineral(p.size()), velocity(2 * p.size());
-      for (std::size_t i = 0; i < p.size(); ++i)
-        {
-          grain[i] = p.grain[i];
-          mineral[i] = p.mineral[i];
-          velocity[2 * i] = p.vx[i];
-          velocity[2 * i + 1] = p.vy[i];
-        }
-      const auto &c = model_->contacts();
-      const auto fragments =
-        analysis::find_fragments(p.radius, model_->thickness(), c.i, c.j, c.state, dem::contact_bonded);
-      std::vector<double> fragment(fragments.fragment_of.begin(), fragments.fragment_of.end());
-      std::vector<double> stress;
-      for (const auto &s : dem::particle_stress(*model_))
-        stress.insert(stress.end(), s.begin(), s.end());
-      cloud.scalars = {{"radius", p.radius}, {"grain", grain}, {"mineral", mineral}, {"fragment", fragment}};
-      cloud.vectors = {{"velocity", velocity}};
-      cloud.tensors = {{"stress", stress}};
-      const std::string name = "particles_" + std::to_string(index) + ".vtu";
-      io::write_vtu((ctx_.output_folder / name).string(), cloud, t);
     }
 
     /// The three-wave analysis of the bar gauges, and the same stress from
@@ -1202,7 +1178,7 @@ namespace kolsky::scenes
       S.set("paper_test1.crack_velocity_m_per_s", test1::crack_velocity);
       S.set("paper_test1.particles", test1::particles);
       S.set("paper_test1.grains", test1::grains);
-      S.set("fields.particle_snapshots", std::size_t(snapshots_written_));
+      S.set("fields.snapshots", std::size_t(snapshots_->taken()));
       S.set("wall_time_s.specimen_build", build_seconds_);
       S.set("wall_time_s.dem", dem_seconds_);
       S.set("wall_time_s.bars", bar_seconds_);

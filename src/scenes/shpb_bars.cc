@@ -52,21 +52,7 @@ namespace kolsky::scenes
 
     void FeShpbBar::write_snapshot(const std::string &path, double x0, double t) const
     {
-      io::PointCloud cloud;
-      std::vector<double> u, v;
-      const auto &displacement = bar_.displacement();
-      const auto &velocity = bar_.velocity();
-      for (unsigned i = 0; i < bar_.n_dofs(); ++i)
-        if (bar_.dof_component(i) == 0)
-          {
-            const auto point = bar_.dof_point(i);
-            cloud.x.push_back(x0 + point[0]);
-            cloud.y.push_back(point[1]);
-            u.push_back(displacement[i]);
-            v.push_back(velocity[i]);
-          }
-      cloud.scalars = {{"axial_displacement", u}, {"axial_velocity", v}};
-      io::write_vtu(path, cloud, t);
+      io::write_vtu(path, bar_.field_cloud(x0), t);
     }
 
     class ParticleShpbBar : public ShpbBar
@@ -144,22 +130,7 @@ namespace kolsky::scenes
 
     void ParticleShpbBar::write_snapshot(const std::string &path, double x0, double t) const
     {
-      io::PointCloud cloud;
-      const std::size_t n = bar_.particle_count();
-      std::vector<double> u(n), v(n), radius(n, bar_.radius());
-      cloud.x.resize(n);
-      cloud.y.resize(n);
-      for (unsigned c = 0; c < bar_.columns(); ++c)
-        for (unsigned j = 0; j < bar_.rows(); ++j)
-          {
-            const std::size_t i = bar_.index(c, j);
-            cloud.x[i] = x0 + bar_.site_x(c) + bar_.ux()[i];
-            cloud.y[i] = bar_.site_y(j) + bar_.uy()[i];
-            u[i] = bar_.ux()[i];
-            v[i] = bar_.velocity(i)[0];
-          }
-      cloud.scalars = {{"radius", radius}, {"axial_displacement", u}, {"axial_velocity", v}};
-      io::write_vtu(path, cloud, t);
+      io::write_vtu(path, bar_.field_cloud(x0), t);
     }
   } // namespace
 

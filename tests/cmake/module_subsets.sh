@@ -42,7 +42,7 @@ configure without-core "io;dem;fem;scenes" 0 \
   "Module fem left out: it needs module core" \
   "Module scenes left out: it needs module core" \
   "Kolsky modules: io$"
-configure dem-only "io;core;dem;scenes" 0 "Kolsky scenes: dem_lattice$" "Kolsky modules: io;core;dem;scenes$"
+configure dem-only "io;core;dem;analysis;scenes" 0 "Kolsky scenes: analyze_shpb;dem_lattice$" "Kolsky modules: io;core;dem;analysis;scenes$"
 configure fem-only "io;core;fem;scenes" 0 "Kolsky scenes: bar_wave$"
 configure coupling-without-fem "io;core;dem;coupling" 0 \
   "Module coupling left out: it needs module fem \(add it to KOLSKY_MODULES\)"

@@ -239,3 +239,21 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep "${KOLSKY_MPIEXEC}")
   set_tests_properties(scene.sweep_resumes_and_spreads_over_ranks PROPERTIES TIMEOUT 600)
 endif()
+
+# Field snapshots: each index lists exactly the files its run wrote, the FE
+# bar's stress in a snapshot is d'Alembert's, a run without the request
+# writes none, the DEM fields agree with the crack log, and a killed shpb run
+# leaves a valid index that its restart completes (snapshot_test.py).
+foreach(case_scene_prm IN ITEMS bar-wave:bar_wave:bar_wave_fem1d none:bar_wave:bar_wave_fem1d
+                                dem-lattice:dem_lattice:dem_lattice_tension shpb-killed:shpb:shpb_flattened)
+  string(REPLACE ":" ";" parts ${case_scene_prm})
+  list(GET parts 0 case)
+  list(GET parts 1 scene)
+  list(GET parts 2 prm)
+  if(scene IN_LIST KOLSKY_SCENES)
+    add_test(NAME scene.snapshots_${case}
+      COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_test.py $<TARGET_FILE:kolsky> ${case}
+              ${CMAKE_CURRENT_SOURCE_DIR}/${prm}.prm ${CMAKE_CURRENT_BINARY_DIR}/snapshots_${case})
+    set_tests_properties(scene.snapshots_${case} PROPERTIES TIMEOUT 300)
+  endif()
+endforeach()

@@ -130,6 +130,9 @@ namespace kolsky::core
     /// Every file get_input_file resolved, so that clearing a reused results
     /// folder keeps the files the run reads from it.
     const std::vector<std::string> &input_files() const { return input_files_; }
+    /// A file the run reads that no entry names itself (the snapshots a
+    /// checkpoint's index lists beside it), kept as input_files() are.
+    void keep_input_file(const std::string &path) const { input_files_.push_back(path); }
 
     /// "FILE:LINE: Sub/Entry = 'value'" (or "command line (--set Sub/Entry):
     /// ..."), to start a message about the entry raised after parsing, when

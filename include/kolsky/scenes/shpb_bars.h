@@ -42,7 +42,8 @@ namespace kolsky::scenes
     virtual std::string cross_section_description() const = 0;
     /// The bar's model, size and cross-section, under `key` ("bars.incident").
     virtual void report(io::Summary &summary, const std::string &key) const = 0;
-    /// The bar's axial motion as a VTU point cloud, its x = 0 end at global x0.
+    /// The bar's axial motion and stress as a VTU point cloud, its x = 0 end
+    /// at global x0, at scene time t.
     virtual void write_snapshot(const std::string &path, double x0, double t) const = 0;
     /// The bar itself, for the coupling that joins it to the specimen; null
     /// when the bar is of the other kind.
