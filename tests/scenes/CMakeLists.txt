@@ -245,7 +245,8 @@ endif()
 # writes none, the DEM fields agree with the crack log, and a killed shpb run
 # leaves a valid index that its restart completes (snapshot_test.py).
 foreach(case_scene_prm IN ITEMS bar-wave:bar_wave:bar_wave_fem1d none:bar_wave:bar_wave_fem1d
-                                dem-lattice:dem_lattice:dem_lattice_tension shpb-killed:shpb:shpb_flattened)
+                                dem-lattice:dem_lattice:dem_lattice_tension brazilian:brazilian:brazilian_static
+                                shpb-killed:shpb:shpb_flattened)
   string(REPLACE ":" ";" parts ${case_scene_prm})
   list(GET parts 0 case)
   list(GET parts 1 scene)

@@ -16,6 +16,8 @@ CASE is one of
                 crack log's up to its time, each particle's broken_bonds sum
                 to twice the cracks and its damage is broken_bonds over a
                 whole number of first bonds (at most 6 in a hexagonal lattice);
+  brazilian     the same of a brazilian run, whose last requested time lies
+                beyond its end: the indexes list the snapshots it reached;
   shpb-killed   an shpb run killed by SIGKILL once it has written a checkpoint
                 leaves a valid index of the snapshots written so far; the
                 restart from that checkpoint into the same folder, and one
@@ -136,6 +138,25 @@ def dem_lattice(binary, prm, workdir):
                                     'Integration/Stop after failure=false',
                                     'Integration/End time=1.3e-4']).returncode != 0:
         return ['the run failed']
+    return dem_fields(folder, times, 6)
+
+
+def brazilian(binary, prm, workdir):
+    folder = os.path.join(workdir, 'brazilian')
+    # the disc fails at 280 us with platens at 0.2 m/s (restart tests); the
+    # third time lies beyond the run's end and is never reached
+    times = [1e-4, 2.5e-4]
+    if kolsky(binary, prm, folder, ['Platens/Velocity=0.2',
+                                    'Fields/Snapshot times=%g, %g, 1' % tuple(times)]).returncode != 0:
+        return ['the run failed']
+    return dem_fields(folder, times, None)
+
+
+def dem_fields(folder, times, most_first_bonds):
+    """The DEM series of a run: the cracks of each snapshot are the crack
+    log's up to its time, broken_bonds sum to twice the cracks, and damage
+    is broken_bonds over a whole number of first bonds (at most
+    `most_first_bonds` when given)."""
     failures = []
     particles = check_series(folder, 'particles', times, failures)
     cracks = check_series(folder, 'cracks', times, failures)
@@ -155,8 +176,10 @@ def dem_lattice(binary, prm, workdir):
         hit = broken > 0
         first = broken[hit] / p['damage'][hit]
         # damage is written to 9 digits
-        if not (numpy.all(numpy.abs(first - numpy.round(first)) < 1e-6) and numpy.all(first <= 6 + 1e-6)):
-            failures.append('%s: damage is not broken_bonds over at most 6 first bonds' % pf)
+        whole = numpy.all(numpy.abs(first - numpy.round(first)) < 1e-6) and numpy.all(first >= broken[hit] - 1e-6)
+        if not whole or (most_first_bonds and not numpy.all(first <= most_first_bonds + 1e-6)):
+            failures.append('%s: damage is not broken_bonds over a whole number of first bonds (at most %s)'
+                            % (pf, most_first_bonds))
         if numpy.any(p['damage'][~hit] != 0):
             failures.append('%s: particles without a broken bond have damage' % pf)
         if p['stress'].shape != (len(broken), 9):
@@ -216,7 +239,8 @@ def main():
     binary, case, prm, workdir = sys.argv[1:5]
     shutil.rmtree(workdir, ignore_errors=True)
     os.makedirs(workdir)
-    cases = {'bar-wave': bar_wave, 'none': none, 'dem-lattice': dem_lattice, 'shpb-killed': shpb_killed}
+    cases = {'bar-wave': bar_wave, 'none': none, 'dem-lattice': dem_lattice, 'brazilian': brazilian,
+             'shpb-killed': shpb_killed}
     failures = cases[case](binary, prm, workdir)
     if failures:
         print('FAILED:\n' + '\n'.join(failures))
