@@ -466,6 +466,8 @@ namespace kolsky::scenes
           model_->compute_forces();
           model_->reset_energy_account();
         }
+      else
+        incident_origin_x_ = -incident_->length(); // the bars meet at x = 0 (a snapshot's frame)
       build_seconds_ = seconds_since(build_start_);
     }
 

@@ -246,7 +246,7 @@ endif()
 # leaves a valid index that its restart completes (snapshot_test.py).
 foreach(case_scene_prm IN ITEMS bar-wave:bar_wave:bar_wave_fem1d none:bar_wave:bar_wave_fem1d
                                 dem-lattice:dem_lattice:dem_lattice_tension brazilian:brazilian:brazilian_static
-                                shpb-killed:shpb:shpb_flattened)
+                                particle-bars:shpb:shpb_particle_bars_in_contact shpb-killed:shpb:shpb_flattened)
   string(REPLACE ":" ";" parts ${case_scene_prm})
   list(GET parts 0 case)
   list(GET parts 1 scene)

@@ -18,12 +18,16 @@ CASE is one of
                 whole number of first bonds (at most 6 in a hexagonal lattice);
   brazilian     the same of a brazilian run, whose last requested time lies
                 beyond its end: the indexes list the snapshots it reached;
+  particle-bars the particle bars of shpb in contact: the transmitted bar's
+                disks carry the whole pulse at its place, the incident bar's
+                none, 60 us after the front reached the contact;
   shpb-killed   an shpb run killed by SIGKILL once it has written a checkpoint
                 leaves a valid index of the snapshots written so far; the
                 restart from that checkpoint into the same folder, and one
                 into another folder, end with the index and the files of an
                 uninterrupted run, byte for byte.
 """
+import json
 import math
 import os
 import shutil
@@ -189,6 +193,38 @@ def dem_fields(folder, times, most_first_bonds):
     return failures
 
 
+def particle_bars(binary, prm, workdir):
+    folder = os.path.join(workdir, 'particle_bars')
+    if kolsky(binary, prm, folder, ['Fields/Snapshot times=60e-6']).returncode != 0:
+        return ['the run failed']
+    failures = []
+    for name in ('incident_bar', 'transmitted_bar'):
+        check_series(folder, name, [60e-6], failures)
+    if failures:
+        return failures
+    with open(os.path.join(folder, 'summary.json')) as f:
+        c = json.load(f)['bars']['transmitted']['c_compression_m_per_s']
+    # shpb_particle_bars_in_contact.prm: two bars of one impedance in contact
+    # at x = 0 pass the whole 100 MPa, 60 us half-sine on; 60 us after its
+    # front reached the contact it has left the incident bar, and its peak
+    # (30 us into it) is c t = 30 us c inside the transmitted bar.
+    _, incident, _ = read_vtu(os.path.join(folder, 'incident_bar_0.vtu'))
+    points, transmitted, _ = read_vtu(os.path.join(folder, 'transmitted_bar_0.vtu'))
+    t = read_index(os.path.join(folder, 'transmitted_bar.pvd'))[0][0]
+    stress = transmitted['axial_stress']
+    peak, at = stress.min(), points[numpy.argmin(stress), 0]
+    left = numpy.abs(incident['axial_stress']).max()
+    print('transmitted bar: peak %.4g MPa at x = %.4g m (theory -100 MPa at %.4g m); incident bar: |stress| <= %.3g MPa'
+          % (peak / 1e6, at, c * (t - 30e-6), left / 1e6))
+    if abs(peak / -100e6 - 1) > 0.01:
+        failures.append('the transmitted pulse\'s peak is %g Pa, not -100 MPa within 1 %%' % peak)
+    if abs(at - c * (t - 30e-6)) > 2e-3:  # two disk diameters
+        failures.append('the transmitted peak is at x = %g m, theory %g m' % (at, c * (t - 30e-6)))
+    if left > 2e6:
+        failures.append('the incident bar still holds %g Pa, more than 2 %% of the pulse' % left)
+    return failures
+
+
 def shpb_killed(binary, prm, workdir):
     times = [10e-6, 55e-6]
     sets = ['Integration/Specimen time=60e-6', 'Checkpoints/Interval=2.2e-4', 'Threads=1',
@@ -240,7 +276,7 @@ def main():
     shutil.rmtree(workdir, ignore_errors=True)
     os.makedirs(workdir)
     cases = {'bar-wave': bar_wave, 'none': none, 'dem-lattice': dem_lattice, 'brazilian': brazilian,
-             'shpb-killed': shpb_killed}
+             'particle-bars': particle_bars, 'shpb-killed': shpb_killed}
     failures = cases[case](binary, prm, workdir)
     if failures:
         print('FAILED:\n' + '\n'.join(failures))
