@@ -62,8 +62,9 @@ namespace kolsky::scenes
                     ".kolsky.lock, with its pid, for as long as it runs).");
         prm.declare("If folder holds a run", "replace", Selection("replace|refuse|new"),
                     "What a run does with a folder that holds the files of an earlier run (run.h5, summary.json, "
-                    "the CSV series, checkpoints, VTU snapshots, specimen maps): replace removes them before the "
-                    "run writes anything, keeping the input files the parameters name and every other file; "
+                    "the CSV series, checkpoints, VTU snapshots and their .pvd indexes, specimen maps): replace "
+                    "removes them before the run writes anything, keeping the input files the parameters name (and "
+                    "the snapshots of a checkpoint restarted from) and every other file; "
                     "refuse stops with exit 2 and touches nothing; new takes the first of <folder>-2, "
                     "<folder>-3, ... that holds no run, also when another run is going on in the folder.");
         prm.declare("Flush interval", "5", Double(0),
