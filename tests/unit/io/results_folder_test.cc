@@ -60,13 +60,15 @@ TEST(EarlierRunFiles, NamesOnlyWhatARunWrites)
 {
   const ScratchFolder folder("earlier");
   for (const char *name : {"run.h5", "run.h5.partial", "summary.json", "dem_checkpoint.bin", "particles_2.vtu",
-                           "energy.csv", "specimen_grains.png", "notes.txt", "mine.csv", "photo.png"})
+                           "particles.pvd", "cracks_3.vtu.partial", "energy.csv", "specimen_grains.png", "notes.txt",
+                           "mine.csv", "photo.png"})
     folder.touch(name);
   std::vector<std::string> names;
   for (const auto &p : kolsky::io::earlier_run_files(folder.path, {"energy"}))
     names.push_back(p.filename().string());
-  EXPECT_EQ(names, (std::vector<std::string>{"dem_checkpoint.bin", "energy.csv", "particles_2.vtu", "run.h5",
-                                             "run.h5.partial", "specimen_grains.png", "summary.json"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"cracks_3.vtu.partial", "dem_checkpoint.bin", "energy.csv",
+                                             "particles.pvd", "particles_2.vtu", "run.h5", "run.h5.partial",
+                                             "specimen_grains.png", "summary.json"}));
 }
 
 // The results file takes its name at its first flush, when its structure is
