@@ -1,7 +1,3 @@
 kolsky_add_module(NAME analysis
-<<<<<<< HEAD
-  SOURCES three_wave.cc three_wave_io.cc equilibrium.cc fits.cc rate_study.cc failure_stages.cc fragments.cc crack_pattern.cc disc_elasticity.cc specimen_gauges.cc
-=======
-  SOURCES three_wave.cc three_wave_io.cc equilibrium.cc fits.cc failure_stages.cc fragments.cc particle_damage.cc crack_pattern.cc disc_elasticity.cc specimen_gauges.cc
->>>>>>> r20-snapshots
+  SOURCES three_wave.cc three_wave_io.cc equilibrium.cc fits.cc rate_study.cc failure_stages.cc fragments.cc particle_damage.cc crack_pattern.cc disc_elasticity.cc specimen_gauges.cc
   DEPENDS kolsky_core Eigen3::Eigen)
