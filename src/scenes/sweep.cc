@@ -5,236 +5,39 @@
 #include <kolsky/io/results_folder.h>
 #include <kolsky/io/summary.h>
 #include <kolsky/scenes/frame.h>
-#include <kolsky/scenes/progress.h>
+#include <kolsky/scenes/cases.h>
 #include <kolsky/scenes/sweep.h>
 
 #include <deal.II/base/mpi.h>
 
-#include <fcntl.h>
 #include <mpi.h>
-#include <omp.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <set>
 #include <sstream>
-#include <thread>
-
-extern char **environ;
 
 namespace kolsky::scenes
 {
   namespace fs = std::filesystem;
 
-  namespace
-  {
-    std::string trim(const std::string &s)
-    {
-      const auto b = s.find_first_not_of(" \t");
-      const auto e = s.find_last_not_of(" \t");
-      return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-    }
+  using cases::default_jobs;
+  using cases::error_line;
+  using cases::number_text;
+  using cases::read_text;
+  using cases::Record;
+  using cases::split_list;
+  using cases::trim;
+  using cases::wait_asleep;
+  using cases::write_atomically;
 
-    std::vector<std::string> split_list(const std::string &text)
-    {
-      std::vector<std::string> items;
-      std::string item;
-      std::istringstream in(text);
-      while (std::getline(in, item, ','))
-        items.push_back(trim(item));
-      if (!text.empty() && text.back() == ',')
-        items.push_back("");
-      return items;
-    }
-
-    std::string number_text(double v)
-    {
-      if (!std::isfinite(v))
-        return "";
-      // The shortest of 15 to 17 digits that reads back as the same double.
-      char buffer[32];
-      for (int digits = 15; digits <= 17; ++digits)
-        {
-          std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
-          if (std::strtod(buffer, nullptr) == v)
-            break;
-        }
-      return buffer;
-    }
-
-    std::string read_text(const fs::path &path)
-    {
-      std::ifstream in(path, std::ios::binary);
-      std::ostringstream text;
-      text << in.rdbuf();
-      return text.str();
-    }
-
-    void write_atomically(const fs::path &path, const std::string &text)
-    {
-      const fs::path partial = path.string() + ".partial";
-      {
-        std::ofstream out(partial, std::ios::binary);
-        out << text;
-        if (!out.flush())
-          throw std::runtime_error("cannot write '" + partial.string() + "' (disk full?)");
-      }
-      fs::rename(partial, path);
-    }
-
-    // ----------------------------------------------------------------------
-    // The numbers of a summary.json, flattened to dotted keys. The summary is
-    // the frame's own output (io::Summary), so the reader needs only what that
-    // writes: objects, numbers, strings, booleans and arrays of numbers.
-
-    class FlatJson
-    {
-    public:
-      FlatJson(const std::string &text, std::vector<std::pair<std::string, double>> &numbers,
-               std::map<std::string, std::string> &strings)
-        : s_(text), numbers_(numbers), strings_(strings)
-      {}
-
-      void parse()
-      {
-        value("");
-        space();
-        if (i_ != s_.size())
-          throw std::runtime_error("text after the JSON value");
-      }
-
-    private:
-      void space()
-      {
-        while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_])))
-          ++i_;
-      }
-      char peek()
-      {
-        space();
-        if (i_ >= s_.size())
-          throw std::runtime_error("unexpected end of JSON");
-        return s_[i_];
-      }
-      void expect(char c)
-      {
-        if (peek() != c)
-          throw std::runtime_error(std::string("expected '") + c + "' at offset " + std::to_string(i_));
-        ++i_;
-      }
-      std::string string_value()
-      {
-        expect('"');
-        std::string out;
-        while (i_ < s_.size() && s_[i_] != '"')
-          {
-            if (s_[i_] == '\\' && i_ + 1 < s_.size())
-              {
-                const char e = s_[++i_];
-                if (e == 'n')
-                  out += '\n';
-                else if (e == 't')
-                  out += '\t';
-                else if (e == 'u' && i_ + 4 < s_.size())
-                  out += char(std::stoi(s_.substr(i_ + 1, 4), nullptr, 16)), i_ += 4;
-                else
-                  out += e;
-              }
-            else
-              out += s_[i_];
-            ++i_;
-          }
-        expect('"');
-        return out;
-      }
-      void value(const std::string &key)
-      {
-        const char c = peek();
-        if (c == '{')
-          {
-            ++i_;
-            if (peek() == '}')
-              {
-                ++i_;
-                return;
-              }
-            while (true)
-              {
-                const std::string name = string_value();
-                expect(':');
-                value(key.empty() ? name : key + "." + name);
-                if (peek() == ',')
-                  {
-                    ++i_;
-                    continue;
-                  }
-                expect('}');
-                return;
-              }
-          }
-        if (c == '[')
-          {
-            // Arrays (a profile, a list of radii) are not table cells.
-            int depth = 0;
-            do
-              {
-                if (s_[i_] == '[')
-                  ++depth;
-                else if (s_[i_] == ']')
-                  --depth;
-                else if (s_[i_] == '"')
-                  {
-                    string_value();
-                    continue;
-                  }
-                ++i_;
-              }
-            while (depth > 0 && i_ < s_.size());
-            return;
-          }
-        if (c == '"')
-          {
-            strings_[key] = string_value();
-            return;
-          }
-        if (s_.compare(i_, 4, "true") == 0)
-          {
-            numbers_.emplace_back(key, 1.0), i_ += 4;
-            return;
-          }
-        if (s_.compare(i_, 5, "false") == 0)
-          {
-            numbers_.emplace_back(key, 0.0), i_ += 5;
-            return;
-          }
-        if (s_.compare(i_, 4, "null") == 0)
-          {
-            numbers_.emplace_back(key, std::nan("")), i_ += 4;
-            return;
-          }
-        std::size_t used = 0;
-        const double v = std::stod(s_.substr(i_, 40), &used);
-        numbers_.emplace_back(key, v);
-        i_ += used;
-      }
-
-      const std::string &s_;
-      std::size_t i_ = 0;
-      std::vector<std::pair<std::string, double>> &numbers_;
-      std::map<std::string, std::string> &strings_;
-    };
-  } // namespace
 
   // ------------------------------------------------------------------------
   // The sweep file.
@@ -393,6 +196,7 @@ namespace kolsky::scenes
       {
         SweepCase c;
         c.index = i;
+        c.parameter_file = spec.parameter_file;
         c.values = combos[i];
         std::string number = std::to_string(i);
         c.name = std::string(width - number.size(), '0') + number;
@@ -414,350 +218,9 @@ namespace kolsky::scenes
 
   namespace
   {
-    // ----------------------------------------------------------------------
-    // Child processes.
-
-    std::string self_executable()
-    {
-      std::error_code ec;
-      const auto p = fs::read_symlink("/proc/self/exe", ec);
-      return ec ? std::string("/proc/self/exe") : p.string();
-    }
-
-    /// The environment a case runs in: this one without the MPI launcher's
-    /// variables, so that a case never joins the sweep's MPI job.
-    std::vector<std::string> case_environment()
-    {
-      std::vector<std::string> env;
-      for (char **e = environ; *e; ++e)
-        {
-          const std::string v = *e;
-          if (v.rfind("OMPI_", 0) == 0 || v.rfind("PMIX_", 0) == 0 || v.rfind("PMI_", 0) == 0 ||
-              v.rfind("MPI_LOCALRANKID", 0) == 0 || v.rfind("HYDRA_", 0) == 0)
-            continue;
-          env.push_back(v);
-        }
-      return env;
-    }
-
-    /// Starts `args` with stdout and stderr into files; pid, or -1.
-    pid_t spawn(const std::vector<std::string> &args, const fs::path &out, const fs::path &err)
-    {
-      static const std::vector<std::string> env = case_environment();
-      std::vector<char *> argv, envp;
-      for (const auto &a : args)
-        argv.push_back(const_cast<char *>(a.c_str()));
-      argv.push_back(nullptr);
-      for (const auto &e : env)
-        envp.push_back(const_cast<char *>(e.c_str()));
-      envp.push_back(nullptr);
-      posix_spawn_file_actions_t actions;
-      posix_spawn_file_actions_init(&actions);
-      posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      pid_t pid = -1;
-      const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-      posix_spawn_file_actions_destroy(&actions);
-      errno = rc;
-      return rc == 0 ? pid : -1;
-    }
-
-    std::string signal_text(int signal)
-    {
-      const char *name = ::strsignal(signal);
-      return "killed by signal " + std::to_string(signal) + (name ? std::string(" (") + name + ")" : "");
-    }
-
-    /// The last `lines` lines of a file, without progress-line carriage returns.
-    std::vector<std::string> tail(const fs::path &path, std::size_t lines)
-    {
-      std::vector<std::string> all;
-      std::istringstream in(read_text(path));
-      std::string line;
-      while (std::getline(in, line))
-        {
-          const auto cr = line.find_last_of('\r');
-          if (cr != std::string::npos)
-            line = line.substr(cr + 1);
-          if (!trim(line).empty())
-            all.push_back(line);
-        }
-      if (all.size() > lines)
-        all.erase(all.begin(), all.end() - long(lines));
-      return all;
-    }
-
-    struct Finished
-    {
-      int exit_code = 0;    ///< the child's exit code, or 128 + signal
-      bool signalled = false;
-      std::string reason;   ///< for a failure: the signal or the child's error line
-    };
-
-    /// Runs jobs through `run` at most `jobs` at once; `done(i, finished)` is
-    /// called as each ends. Stops starting new ones when a stop is requested
-    /// and passes the stop to the running ones (SIGTERM). Returns false when
-    /// stopped.
-    struct Pool
-    {
-      unsigned jobs = 1;
-      std::function<pid_t(std::size_t)> start;
-      std::function<void(std::size_t, const Finished &)> done;
-      std::function<void(std::size_t running)> tick;
-
-      bool run(const std::vector<std::size_t> &items)
-      {
-        std::map<pid_t, std::size_t> running;
-        std::size_t next = 0;
-        bool stopping = false;
-        while (next < items.size() || !running.empty())
-          {
-            if (core::stop_requested() && !stopping)
-              {
-                stopping = true;
-                for (const auto &[pid, item] : running)
-                  ::kill(pid, SIGTERM);
-              }
-            while (!stopping && next < items.size() && running.size() < jobs)
-              {
-                const pid_t pid = start(items[next]);
-                if (pid <= 0)
-                  {
-                    done(items[next], {core::exit_internal, false, "cannot start the case: " +
-                                                                     std::string(std::strerror(errno))});
-                    ++next;
-                    continue;
-                  }
-                running[pid] = items[next++];
-              }
-            if (stopping && running.empty())
-              break;
-            int status = 0;
-            const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-            if (pid > 0 && running.count(pid))
-              {
-                const std::size_t item = running[pid];
-                running.erase(pid);
-                Finished f;
-                if (WIFSIGNALED(status))
-                  f = {128 + WTERMSIG(status), true, signal_text(WTERMSIG(status))};
-                else
-                  f.exit_code = WEXITSTATUS(status);
-                if (!stopping)
-                  done(item, f);
-                continue;
-              }
-            tick(running.size());
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-          }
-        return !stopping;
-      }
-    };
-
-    // ----------------------------------------------------------------------
-    // Cases.
-
-    struct Record
-    {
-      std::size_t index = 0;
-      int exit_code = 0;
-      std::string status; ///< finished or failed
-      std::string reason;
-      std::vector<std::pair<std::string, double>> numbers;
-    };
-
     std::vector<std::string> case_command(const SweepSpec &spec, const SweepCase &c, const std::string &exe)
     {
-      std::vector<std::string> args = {exe,
-                                       spec.parameter_file,
-                                       "--quiet",
-                                       "--set",
-                                       "Threads=1",
-                                       "--set",
-                                       "Output/Folder=" + (fs::path(spec.folder) / c.name).string(),
-                                       "--set",
-                                       "Output/If folder holds a run=replace"};
-      for (const auto &[entry, value] : c.values)
-        args.push_back("--set"), args.push_back(entry + "=" + value);
-      return args;
-    }
-
-    std::string shell_quote(const std::string &s)
-    {
-      if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-/=+:,")
-                          == std::string::npos)
-        return s;
-      std::string out = "'";
-      for (const char c : s)
-        out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-      return out + "'";
-    }
-
-    std::string command_text(const std::vector<std::string> &args)
-    {
-      std::string text;
-      for (const auto &a : args)
-        text += (text.empty() ? "" : " ") + shell_quote(a);
-      return text;
-    }
-
-    /// case.json: the case's values and command line, and once it has ended,
-    /// how. The sweep reads it back to know which cases a rerun keeps.
-    std::string case_json(const SweepCase &c, const std::string &command, const std::string &scene_text_hash,
-                          const Record *record)
-    {
-      std::ostringstream out;
-      out << "{\n  \"index\": " << c.index << ",\n  \"name\": " << io::json_string(c.name) << ",\n  \"values\": {";
-      for (std::size_t k = 0; k < c.values.size(); ++k)
-        out << (k ? ", " : "") << io::json_string(c.values[k].first) << ": " << io::json_string(c.values[k].second);
-      out << "},\n  \"command\": " << io::json_string(command) << ",\n  \"parameter_file_hash\": "
-          << io::json_string(scene_text_hash) << ",\n";
-      if (record)
-        out << "  \"state\": " << io::json_string(record->status) << ",\n  \"exit_code\": " << record->exit_code
-            << ",\n  \"reason\": " << io::json_string(record->reason) << "\n}\n";
-      else
-        out << "  \"state\": \"running\"\n}\n";
-      return out.str();
-    }
-
-    /// The numbers of the case's summary.json and its status strings.
-    void read_summary(const fs::path &folder, Record &record, std::map<std::string, std::string> &strings)
-    {
-      const fs::path path = folder / "summary.json";
-      std::error_code ec;
-      if (!fs::is_regular_file(path, ec))
-        return;
-      try
-        {
-          FlatJson(read_text(path), record.numbers, strings).parse();
-        }
-      catch (const std::exception &e)
-        {
-          record.numbers.clear();
-          strings["run.status"] = "unreadable summary: " + std::string(e.what());
-        }
-    }
-
-    /// A case an earlier sweep finished, with the same command and the same
-    /// scene file: its record, read back; otherwise nothing.
-    bool kept_case(const fs::path &folder, const std::string &expected_json_head, Record &record)
-    {
-      std::error_code ec;
-      const std::string text = read_text(folder / "case.json");
-      if (text.compare(0, expected_json_head.size(), expected_json_head) != 0)
-        return false;
-      std::vector<std::pair<std::string, double>> numbers;
-      std::map<std::string, std::string> strings;
-      try
-        {
-          FlatJson(text, numbers, strings).parse();
-        }
-      catch (const std::exception &)
-        {
-          return false;
-        }
-      if (strings["state"] != "finished")
-        return false;
-      std::map<std::string, std::string> summary_strings;
-      read_summary(folder, record, summary_strings);
-      const std::string status = summary_strings["run.status"];
-      if (status != "completed" && status != "aborted")
-        return false;
-      for (const auto &[key, value] : numbers)
-        if (key == "exit_code")
-          record.exit_code = int(value);
-      record.status = "finished";
-      record.reason = strings["reason"];
-      return true;
-    }
-
-    /// The progress line: cases finished, failed and running, and the time
-    /// left at the pace of the cases this session has run.
-    class SweepProgress
-    {
-    public:
-      SweepProgress(std::string prefix, std::size_t total, std::size_t kept, unsigned jobs)
-        : prefix_(std::move(prefix)), total_(total), kept_(kept), jobs_(jobs), terminal_(::isatty(STDERR_FILENO))
-      {}
-
-      void case_ended(bool failed)
-      {
-        ++(failed ? failed_ : finished_);
-        changed_ = true;
-      }
-
-      void show(std::size_t running, bool final = false)
-      {
-        const auto now = std::chrono::steady_clock::now();
-        const double since = std::chrono::duration<double>(now - last_).count();
-        if (!final && !(terminal_ ? since >= 0.5 : changed_ && since >= 2.0))
-          return;
-        last_ = now;
-        changed_ = false;
-        const std::size_t ran = finished_ + failed_;
-        const std::size_t left = total_ - kept_ - ran;
-        std::string eta = "ETA unknown";
-        if (ran > 0)
-          {
-            const double wall = std::chrono::duration<double>(now - start_).count();
-            eta = "ETA " + duration_text(wall / double(ran) * double(left));
-          }
-        if (left == 0)
-          eta = "done";
-        std::ostringstream line;
-        line << prefix_ << kept_ + finished_ << " of " << total_ << " finished";
-        if (kept_)
-          line << " (" << kept_ << " kept)";
-        line << ", " << failed_ << " failed, " << running << " running, " << eta;
-        if (terminal_)
-          std::cerr << "\r" << line.str() << "\033[K" << (final ? "\n" : "") << std::flush;
-        else
-          std::cerr << line.str() << std::endl;
-      }
-
-    private:
-      std::string prefix_;
-      std::size_t total_, kept_, finished_ = 0, failed_ = 0;
-      unsigned jobs_;
-      bool terminal_, changed_ = true;
-      std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
-    };
-
-    // ----------------------------------------------------------------------
-    // Validation: every case through the scene's own --validate.
-
-    std::string error_line(const fs::path &stderr_path)
-    {
-      const auto lines = tail(stderr_path, 1);
-      std::string line = lines.empty() ? std::string("refused without a message") : lines.back();
-      const std::string prefix = "kolsky: error: ";
-      if (line.rfind(prefix, 0) == 0)
-        line = line.substr(prefix.size());
-      return line;
-    }
-
-    /// Runs `--validate` for the cases (or single values); returns the
-    /// stderr file of the first refused one in order, or "".
-    std::vector<int> validate_all(const std::vector<std::vector<std::string>> &commands, const fs::path &scratch,
-                                  unsigned jobs)
-    {
-      std::vector<int> codes(commands.size(), 0);
-      std::vector<std::size_t> items(commands.size());
-      for (std::size_t i = 0; i < items.size(); ++i)
-        items[i] = i;
-      Pool pool;
-      pool.jobs = jobs;
-      pool.start = [&](std::size_t i) {
-        auto args = commands[i];
-        args.insert(args.begin() + 1, "--validate");
-        return spawn(args, "/dev/null", scratch / ("validate-" + std::to_string(i) + ".err"));
-      };
-      pool.done = [&](std::size_t i, const Finished &f) { codes[i] = f.exit_code; };
-      pool.tick = [](std::size_t) {};
-      if (!pool.run(items))
-        throw core::RunAborted("stopped by signal " + core::stop_signal_name() + " while validating the cases");
-      return codes;
+      return cases::case_command(c, fs::path(spec.folder) / c.name, exe);
     }
 
     /// InputError naming the sweep file, the line and the entry of the
@@ -779,9 +242,10 @@ namespace kolsky::scenes
 
       // The scene file alone first, so that its own errors are not blamed on a value.
       SweepCase plain;
+      plain.parameter_file = spec.parameter_file;
       plain.name = cases.front().name;
       std::vector<std::vector<std::string>> commands = {case_command(spec, plain, exe)};
-      if (validate_all(commands, scratch, jobs)[0] != 0)
+      if (cases::validate_commands(commands, scratch, jobs)[0] != 0)
         throw core::InputError(sweep + ":" + std::to_string(spec.parameter_file_line) + ": Parameter file = '" +
                                spec.parameter_file + "': " + error_line(scratch / "validate-0.err"));
 
@@ -790,7 +254,7 @@ namespace kolsky::scenes
       commands.clear();
       for (const auto &c : cases)
         commands.push_back(case_command(spec, c, exe));
-      const auto codes = validate_all(commands, scratch, jobs);
+      const auto codes = cases::validate_commands(commands, scratch, jobs);
       const auto refused = std::find_if(codes.begin(), codes.end(), [](int code) { return code != 0; });
       if (refused == codes.end())
         return;
@@ -806,11 +270,12 @@ namespace kolsky::scenes
       for (const auto &value : c.values)
         {
           SweepCase one;
+          one.parameter_file = spec.parameter_file;
           one.name = plain.name;
           one.values = {value};
           commands.push_back(case_command(spec, one, exe));
         }
-      const auto single = validate_all(commands, scratch, jobs);
+      const auto single = cases::validate_commands(commands, scratch, jobs);
       for (std::size_t k = 0; k < single.size(); ++k)
         if (single[k] != 0)
           {
@@ -823,86 +288,6 @@ namespace kolsky::scenes
                              " (its values pass alone, not together): " + whole);
     }
 
-    // ----------------------------------------------------------------------
-    // MPI: which rank runs which case, and the records to rank 0.
-
-    std::string serialise(const std::vector<Record> &records)
-    {
-      std::ostringstream out;
-      for (const auto &r : records)
-        {
-          std::string reason = r.reason;
-          std::replace(reason.begin(), reason.end(), '\n', ' ');
-          out << "case\t" << r.index << "\t" << r.exit_code << "\t" << r.status << "\t" << reason << "\n";
-          for (const auto &[key, value] : r.numbers)
-            out << "n\t" << key << "\t" << number_text(value) << "\n";
-        }
-      return out.str();
-    }
-
-    std::vector<Record> deserialise(const std::string &text)
-    {
-      std::vector<Record> records;
-      std::istringstream in(text);
-      std::string line;
-      while (std::getline(in, line))
-        {
-          std::vector<std::string> f;
-          std::string item;
-          std::istringstream fields(line);
-          while (std::getline(fields, item, '\t'))
-            f.push_back(item);
-          if (f.size() >= 4 && f[0] == "case")
-            {
-              Record r;
-              r.index = std::stoul(f[1]);
-              r.exit_code = std::stoi(f[2]);
-              r.status = f[3];
-              r.reason = f.size() > 4 ? f[4] : "";
-              records.push_back(std::move(r));
-            }
-          else if (f.size() >= 2 && f[0] == "n" && !records.empty())
-            records.back().numbers.emplace_back(f[1], f.size() > 2 && !f[2].empty() ? std::stod(f[2]) : std::nan(""));
-        }
-      return records;
-    }
-
-    std::vector<Record> gather_records(const std::vector<Record> &mine, MPI_Comm comm)
-    {
-      const std::string text = serialise(mine);
-      int size = 0, rank = 0;
-      MPI_Comm_size(comm, &size);
-      MPI_Comm_rank(comm, &rank);
-      int length = int(text.size());
-      std::vector<int> lengths(size), offsets(size, 0);
-      MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm);
-      for (int r = 1; r < size; ++r)
-        offsets[r] = offsets[r - 1] + lengths[r - 1];
-      std::string all(rank == 0 ? std::size_t(offsets.back() + lengths.back()) : 0, '\0');
-      MPI_Gatherv(text.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, comm);
-      return rank == 0 ? deserialise(all) : std::vector<Record>{};
-    }
-
-    /// Waits for a non-blocking collective asleep: a rank blocked in MPI
-    /// polls at full speed, which takes a core from the cases of the others.
-    void wait_asleep(MPI_Request &request)
-    {
-      int done = 0;
-      while (MPI_Test(&request, &done, MPI_STATUS_IGNORE), !done)
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-
-    /// Cases at once on this rank: the cores of its machine shared among the
-    /// ranks on that machine.
-    unsigned default_jobs(MPI_Comm comm)
-    {
-      MPI_Comm node;
-      MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
-      int on_node = 1;
-      MPI_Comm_size(node, &on_node);
-      MPI_Comm_free(&node);
-      return unsigned(std::max(1, omp_get_num_procs() / std::max(1, on_node)));
-    }
 
     // ----------------------------------------------------------------------
     // The table.
@@ -920,12 +305,7 @@ namespace kolsky::scenes
       for (const auto &[entry, value] : cases.front().values)
         varied.push_back(entry);
 
-      auto value_of = [](const Record &r, const std::string &key) {
-        for (const auto &[k, v] : r.numbers)
-          if (k == key)
-            return v;
-        return std::nan("");
-      };
+      auto value_of = [](const Record &r, const std::string &key) { return r.value(key); };
       auto parses = [](const std::string &s) {
         try
           {
@@ -1069,7 +449,7 @@ namespace kolsky::scenes
       MPI_Comm_rank(comm, &rank);
       MPI_Comm_size(comm, &size);
       install_stop_handlers();
-      const std::string exe = self_executable();
+      const std::string exe = cases::self_executable();
 
       // Rank 0 reads and validates; the others learn whether to go on.
       SweepSpec spec;
@@ -1133,80 +513,12 @@ namespace kolsky::scenes
         write_atomically(fs::path(spec.folder) / "sweep.prm", read_text(sweep_file));
 
       const unsigned jobs = jobs_option ? jobs_option : spec.jobs ? spec.jobs : default_jobs(comm);
-      const std::string scene_hash = std::to_string(std::hash<std::string>{}(read_text(spec.parameter_file)));
-
-      // This rank's share, round-robin; the cases an earlier sweep finished are kept.
-      std::vector<Record> records;
-      std::vector<std::size_t> to_run;
-      std::map<std::size_t, std::string> commands;
-      for (std::size_t i = std::size_t(rank); i < cases.size(); i += std::size_t(size))
-        {
-          const SweepCase &c = cases[i];
-          commands[i] = command_text(case_command(spec, c, "kolsky"));
-          const std::string full = case_json(c, commands[i], scene_hash, nullptr);
-          const std::string head = full.substr(0, full.find("  \"state\""));
-          Record r;
-          r.index = i;
-          if (kept_case(fs::path(spec.folder) / c.name, head, r))
-            records.push_back(std::move(r));
-          else
-            to_run.push_back(i);
-        }
-      const std::size_t mine = records.size() + to_run.size();
       if (rank == 0)
         std::cerr << "kolsky: sweep of " << cases.size() << " cases of " << spec.parameter_file << " into "
                   << spec.folder << ", " << size << (size == 1 ? " rank" : " ranks") << ", " << jobs
                   << " at once a rank" << std::endl;
-      SweepProgress progress(size > 1 ? "sweep rank " + std::to_string(rank) + ": " : "sweep: ", mine, records.size(),
-                             jobs);
-
-      Pool pool;
-      pool.jobs = jobs;
-      pool.start = [&](std::size_t i) {
-        const SweepCase &c = cases[i];
-        const fs::path folder = fs::path(spec.folder) / c.name;
-        fs::create_directories(folder);
-        write_atomically(folder / "case.json", case_json(c, commands[i], scene_hash, nullptr));
-        return spawn(case_command(spec, c, exe), folder / "stdout.txt", folder / "stderr.txt");
-      };
-      pool.done = [&](std::size_t i, const Finished &f) {
-        const SweepCase &c = cases[i];
-        const fs::path folder = fs::path(spec.folder) / c.name;
-        Record r;
-        r.index = i;
-        r.exit_code = f.exit_code;
-        std::map<std::string, std::string> strings;
-        read_summary(folder, r, strings);
-        // A scene's own early stop (a guard) is a result; a stop by a signal is not.
-        const bool scene_stop = f.exit_code == core::exit_run_aborted && strings["run.status"] == "aborted" &&
-                                strings["run.stop_reason"].rfind("stopped by signal", 0) != 0;
-        const bool ok = !f.signalled && (f.exit_code == core::exit_ok || scene_stop) && !r.numbers.empty();
-        r.status = ok ? "finished" : "failed";
-        r.reason = f.signalled ? f.reason : strings.count("run.stop_reason") ? strings["run.stop_reason"] : "";
-        if (!ok && r.reason.empty())
-          r.reason = error_line(folder / "stderr.txt");
-        write_atomically(folder / "case.json", case_json(c, commands[i], scene_hash, &r));
-        if (!ok)
-          {
-            std::ostringstream report;
-            report << "\nkolsky: sweep: case " << c.name << " failed (exit " << f.exit_code << "): " << r.reason
-                   << "\n";
-            for (const auto &line : tail(folder / "stderr.txt", 5))
-              report << "  | " << line << "\n";
-            std::cerr << report.str() << std::flush;
-          }
-        progress.case_ended(!ok);
-        records.push_back(std::move(r));
-      };
-      pool.tick = [&](std::size_t running) { progress.show(running); };
-      const bool completed = pool.run(to_run);
-      progress.show(0, true);
-
-      MPI_Ibarrier(comm, &request);
-      wait_asleep(request);
-      int stopped = completed ? 0 : 1, any_stopped = 0;
-      MPI_Allreduce(&stopped, &any_stopped, 1, MPI_INT, MPI_MAX, comm);
-      const std::vector<Record> all = gather_records(records, comm);
+      bool any_stopped = false;
+      const std::vector<Record> all = cases::run_batch(cases, {spec.folder, jobs, "sweep"}, comm, any_stopped);
       if (any_stopped)
         {
           if (rank == 0)

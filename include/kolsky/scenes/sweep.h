@@ -1,5 +1,7 @@
 #pragma once
 
+#include <kolsky/scenes/cases.h>
+
 #include <map>
 #include <string>
 #include <vector>
@@ -30,12 +32,7 @@ namespace kolsky::scenes
 
   /// One case: its index in the sweep's order, its values (one a varied
   /// entry, then the seed) and its folder name made from them.
-  struct SweepCase
-  {
-    std::size_t index = 0;
-    std::vector<std::pair<std::string, std::string>> values; // entry, value
-    std::string name;
-  };
+  using SweepCase = cases::Case;
 
   /// Reads a sweep file; core::InputError, one line naming the file, the line
   /// and the entry, when it is malformed.
