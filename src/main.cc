@@ -2,6 +2,7 @@
 // tools and the benchmarks.
 #include <kolsky/core/input_error.h>
 #include <kolsky/io/results_file.h>
+#include <kolsky/scenes/calibrate.h>
 #include <kolsky/scenes/frame.h>
 #include <kolsky/scenes/sweep.h>
 #include <kolsky/version.h>
@@ -39,6 +40,11 @@ namespace
         << "  kolsky sweep SWEEP.prm [--jobs N] [--validate] one scene over lists of values and seeds, several\n"
         << "                                                 cases at once (and over MPI ranks under mpirun);\n"
         << "                                                 resumes when run again (doc/sweep.md)\n"
+        << "  kolsky calibrate CALIBRATION.prm [--jobs N] [--validate]\n"
+        << "                                                 adjust named micro-parameters until quasi-static\n"
+        << "                                                 scenes reach target summary values, report their\n"
+        << "                                                 spread over seeds, write the calibrated files\n"
+        << "                                                 (doc/calibrate.md)\n"
         << "  kolsky csv RUN.h5 SERIES [OUT.csv]             a time series of run.h5 as CSV\n"
         << "  kolsky analyze-shpb RECORD.csv SETUP.prm [--set ...]\n"
         << "                                                 three-wave analysis of recorded gauge signals\n"
@@ -260,6 +266,8 @@ int main(int argc, char **argv)
     return export_csv(args);
   if (first == "sweep")
     return kolsky::scenes::run_sweep(argc, argv);
+  if (first == "calibrate")
+    return kolsky::scenes::run_calibrate(argc, argv);
   if (first == "bench")
     return bench(args);
 

@@ -1,6 +1,6 @@
 # kolsky_scene(NAME <scene> SOURCES ... MODULES ...): a scene is compiled in
 # when every module it uses is built; scene_list.cc then lists it.
-set(scene_sources scene.cc scene_list.cc frame.cc cases.cc sweep.cc)
+set(scene_sources scene.cc scene_list.cc frame.cc cases.cc sweep.cc calibrate.cc)
 set(scene_modules kolsky_core kolsky_io)
 set(scene_definitions "")
 macro(kolsky_scene)

@@ -532,6 +532,21 @@ namespace kolsky::scenes
     return run_and_record(*prepared, invocation);
   }
 
+  std::map<std::string, std::string> resolved_entries(const Invocation &invocation)
+  {
+    const auto prepared = prepare(invocation);
+    const auto resolved = core::ParameterFile::from_text(prepared->prm.resolved_text(), "resolved parameters");
+    std::map<std::string, std::string> entries;
+    for (const auto &s : resolved.statements())
+      {
+        std::string path;
+        for (const auto &sub : s.subsections)
+          path += sub + "/";
+        entries[path + s.entry] = s.value;
+      }
+    return entries;
+  }
+
   int print_parameters(const std::string &scene, std::ostream &out)
   {
     const SceneInfo *info = find_scene(scene);

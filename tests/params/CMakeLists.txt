@@ -53,3 +53,10 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
   add_test(NAME params.validate_sweep.sweep-bar-wave-amplitude
            COMMAND kolsky sweep ${CMAKE_SOURCE_DIR}/params/sweep-bar-wave-amplitude.prm --validate)
 endif()
+
+# 7. The shipped calibration passes `kolsky calibrate --validate` (its scenes
+#    resolved, its entries numeric, each scene through its own --validate).
+if(brazilian IN_LIST KOLSKY_SCENES AND uniaxial_compression IN_LIST KOLSKY_SCENES)
+  add_test(NAME params.validate_calibrate.calibrate-granite
+           COMMAND kolsky calibrate ${CMAKE_SOURCE_DIR}/params/calibrate-granite.prm --validate)
+endif()

@@ -239,3 +239,14 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep "${KOLSKY_MPIEXEC}")
   set_tests_properties(scene.sweep_resumes_and_spreads_over_ranks PROPERTIES TIMEOUT 600)
 endif()
+
+# kolsky calibrate: targets measured by hand at known scales of a small disc
+# and a small block, reached from scale 1 and the scales recovered; the
+# calibrated files reproduce the runs; resumed; bad calibration files.
+if(brazilian IN_LIST KOLSKY_SCENES AND uniaxial_compression IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.calibrate_recovers_known_scales
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm ${CMAKE_CURRENT_SOURCE_DIR}/uniaxial_compression.prm
+            ${CMAKE_CURRENT_BINARY_DIR}/calibrate)
+  set_tests_properties(scene.calibrate_recovers_known_scales PROPERTIES TIMEOUT 1500)
+endif()

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ namespace kolsky::scenes
   /// names. Returns the process exit code (core::ExitCode); prints errors as
   /// one line on stderr.
   int run_parameter_file(const Invocation &invocation);
+
+  /// Every entry of the scene the invocation names ("Sub/Entry") with the
+  /// value a run of it takes: the file's, an override's or the default.
+  /// InputError, as a run would give it, when the file is refused.
+  std::map<std::string, std::string> resolved_entries(const Invocation &invocation);
 
   /// Prints every parameter of a scene with its default and documentation as
   /// a valid parameter file. Returns the exit code.
