@@ -730,12 +730,22 @@ namespace kolsky::scenes
       if (!added.empty())
         {
           out << "# The calibrated entries this file left at their defaults (the defaults times the scales):\n";
-          for (const auto &[path, setting] : added)
+          // One block a subsection, in the order the entries come.
+          std::vector<bool> written(added.size(), false);
+          for (std::size_t a = 0; a < added.size(); ++a)
             {
+              if (written[a])
+                continue;
+              const auto &path = added[a].first;
               std::string indent;
               for (const auto &sub : path)
                 out << indent << "subsection " << sub << "\n", indent += "  ";
-              out << indent << "set " << setting.first << " = " << setting.second << "\n";
+              for (std::size_t b = a; b < added.size(); ++b)
+                if (!written[b] && added[b].first == path)
+                  {
+                    out << indent << "set " << added[b].second.first << " = " << added[b].second.second << "\n";
+                    written[b] = true;
+                  }
               for (std::size_t d = path.size(); d-- > 0;)
                 out << std::string(2 * d, ' ') << "end\n";
             }
