@@ -2,11 +2,13 @@
 // tools and the benchmarks.
 #include <kolsky/core/input_error.h>
 #include <kolsky/io/results_file.h>
-#include <kolsky/scenes/calibrate.h>
 #include <kolsky/scenes/frame.h>
 #include <kolsky/scenes/sweep.h>
 #include <kolsky/version.h>
 
+#if KOLSKY_HAVE_CALIBRATE
+#  include <kolsky/scenes/calibrate.h>
+#endif
 #if KOLSKY_HAVE_DEM
 #  include <kolsky/dem/benchmark.h>
 #endif
@@ -267,7 +269,11 @@ int main(int argc, char **argv)
   if (first == "sweep")
     return kolsky::scenes::run_sweep(argc, argv);
   if (first == "calibrate")
+#if KOLSKY_HAVE_CALIBRATE
     return kolsky::scenes::run_calibrate(argc, argv);
+#else
+    return usage_error("calibrate: this build has no analysis module, which calibrate takes its steps from");
+#endif
   if (first == "bench")
     return bench(args);
 

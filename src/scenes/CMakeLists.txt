@@ -1,8 +1,13 @@
 # kolsky_scene(NAME <scene> SOURCES ... MODULES ...): a scene is compiled in
 # when every module it uses is built; scene_list.cc then lists it.
-set(scene_sources scene.cc scene_list.cc frame.cc cases.cc sweep.cc calibrate.cc)
+set(scene_sources scene.cc scene_list.cc frame.cc cases.cc sweep.cc)
 set(scene_modules kolsky_core kolsky_io)
 set(scene_definitions "")
+# kolsky calibrate takes its steps from analysis/calibration.
+if(TARGET kolsky_analysis)
+  list(APPEND scene_sources calibrate.cc)
+  list(APPEND scene_modules kolsky_analysis)
+endif()
 macro(kolsky_scene)
   cmake_parse_arguments(S "" "NAME" "SOURCES;MODULES" ${ARGN})
   set(_ok TRUE)
