@@ -1071,6 +1071,7 @@ namespace kolsky::scenes
             if (spec.parameters[j].name == parameter)
               jacobian[i][j] = exponent;
 
+      const analysis::Matrix prior = jacobian;
       std::vector<Iteration> iterations;
       std::vector<std::pair<std::string, std::string>> unreached;
       Spread spread;
@@ -1123,6 +1124,22 @@ namespace kolsky::scenes
               pressed = step.at_bound;
               if (next == p)
                 break; // held at the bounds: another run would measure the same
+              // A target whose parameters (those its Initial exponents name)
+              // all stand at bounds the step presses against cannot be
+              // reached; the other parameters would only trade the reached
+              // targets for it.
+              bool blocked = false;
+              for (std::size_t i = 0; i < m; ++i)
+                {
+                  if (within(spec.targets[i], y[i]))
+                    continue;
+                  bool all_held = true;
+                  for (std::size_t j = 0; j < n; ++j)
+                    all_held = all_held && (prior[i][j] == 0 || (pressed[j] && next[j] == p[j]));
+                  blocked = blocked || all_held;
+                }
+              if (blocked)
+                break;
               p = next;
             }
 
@@ -1134,7 +1151,7 @@ namespace kolsky::scenes
                 {
                   std::string why;
                   for (std::size_t j = 0; j < n; ++j)
-                    if (pressed[j])
+                    if (pressed[j] && prior[i][j] != 0)
                       why += std::string(why.empty() ? "" : "; ") + "Parameters/" + spec.parameters[j].name +
                              " is held at its bound " +
                              value_text(p[j] <= spec.parameters[j].lower * (1 + 1e-9) ? spec.parameters[j].lower

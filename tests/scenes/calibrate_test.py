@@ -14,7 +14,9 @@ modulus scale, both started from 1, must then
 - write calibrated scene files that, run directly, give the strengths of its
   last iteration (the values written in are the values run);
 - report the spread over seeds 1 and 2 from the runs themselves;
-- resume: run again, it keeps every run and gives the same iterations.
+- resume: run again, it keeps every run and gives the same iterations;
+- with the tensile scale bounded below 1.25, stop at the bound, name the
+  Brazilian strength as not reached and why, and keep E reached.
 Bad calibration files are refused with one line naming the file and line,
 exit 2, before any run (a target key the scene does not give: after the
 first iteration, which the test takes from the resumed folder).
@@ -254,6 +256,26 @@ def main():
     with open(os.path.join(folder, 'calibration.json')) as f:
         resumed = json.load(f)
     check(resumed['iterations'] == iterations, 'resumed iterations differ')
+
+    # A bound in the way: the tensile scale stops at 1.1, the Brazilian
+    # strength is named as not reached and why, E is reached, and the
+    # calibration stops (exit 3) once the bound blocks the only parameter of
+    # the target instead of trading E for it.
+    bounded = os.path.join(work, 'bounded.prm')
+    calibration_file(bounded, folder, disc, block, brazilian=brazilian, modulus=modulus, tensile_bounds='0.5, 1.1',
+                     seeds=False)
+    p = subprocess.run([kolsky, 'calibrate', bounded], capture_output=True, text=True, cwd=work)
+    check(p.returncode == 3, f'bounded calibration exits {p.returncode}: {p.stderr[-500:]}')
+    with open(os.path.join(folder, 'calibration.json')) as f:
+        b = json.load(f)
+    check(not b['reached'], 'bounded: reached')
+    check(len(b['iterations']) == 2, f'bounded: {len(b["iterations"])} iterations, expected 2')
+    check(b['iterations'][-1]['parameters']['Tensile strength scale'] == 1.1, 'bounded: tensile scale at 1.1')
+    check(b['iterations'][-1]['within_tolerance']['E'], 'bounded: E reached')
+    check([u['target'] for u in b['unreached']] == ['Brazilian strength'] and
+          'held at its bound 1.1' in b['unreached'][0]['why'], f'bounded: unreached {b["unreached"]}')
+    check('not reached: Brazilian strength: Parameters/Tensile strength scale is held at its bound 1.1' in p.stderr,
+          'bounded: the console names the target and the bound')
 
     # Bad input.
     bad = os.path.join(work, 'bad.prm')
