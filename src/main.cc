@@ -7,6 +7,9 @@
 #include <kolsky/scenes/sweep.h>
 #include <kolsky/version.h>
 
+#if KOLSKY_HAVE_CALIBRATE
+#  include <kolsky/scenes/calibrate.h>
+#endif
 #if KOLSKY_HAVE_DEM
 #  include <kolsky/dem/benchmark.h>
 #endif
@@ -42,6 +45,11 @@ namespace
         << "                                                 resumes when run again (doc/sweep.md)\n"
         << "  kolsky report RESULTS [--out DIR] [--x KEY]    figures and an HTML page of a run's or a sweep's\n"
         << "                                                 results (default DIR: RESULTS/report; doc/report.md)\n"
+        << "  kolsky calibrate CALIBRATION.prm [--jobs N] [--validate]\n"
+        << "                                                 adjust named micro-parameters until quasi-static\n"
+        << "                                                 scenes reach target summary values, report their\n"
+        << "                                                 spread over seeds, write the calibrated files\n"
+        << "                                                 (doc/calibrate.md)\n"
         << "  kolsky csv RUN.h5 SERIES [OUT.csv]             a time series of run.h5 as CSV\n"
         << "  kolsky analyze-shpb RECORD.csv SETUP.prm [--set ...]\n"
         << "                                                 three-wave analysis of recorded gauge signals\n"
@@ -265,6 +273,12 @@ int main(int argc, char **argv)
     return kolsky::scenes::run_sweep(argc, argv);
   if (first == "report")
     return kolsky::scenes::run_report(argc, argv);
+  if (first == "calibrate")
+#if KOLSKY_HAVE_CALIBRATE
+    return kolsky::scenes::run_calibrate(argc, argv);
+#else
+    return usage_error("calibrate: this build has no analysis module, which calibrate takes its steps from");
+#endif
   if (first == "bench")
     return bench(args);
 

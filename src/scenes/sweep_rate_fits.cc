@@ -1,6 +1,7 @@
 #include <kolsky/io/flat_json.h>
 #include <kolsky/io/results_file.h>
 #include <kolsky/io/summary.h>
+#include <kolsky/scenes/cases.h>
 #include <kolsky/scenes/sweep_rate_fits.h>
 
 #include <algorithm>
@@ -14,17 +15,10 @@
 namespace kolsky::scenes
 {
   namespace fs = std::filesystem;
+  using cases::read_text;
 
   namespace
   {
-    std::string read_text(const fs::path &path)
-    {
-      std::ifstream in(path, std::ios::binary);
-      std::ostringstream text;
-      text << in.rdbuf();
-      return text.str();
-    }
-
     bool read_figures(const fs::path &summary, analysis::RunFigures &figures)
     {
       std::error_code ec;

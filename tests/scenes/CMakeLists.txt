@@ -262,3 +262,13 @@ foreach(case_scene_prm IN ITEMS bar-wave:bar_wave:bar_wave_fem1d none:bar_wave:b
     set_tests_properties(scene.snapshots_${case} PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
+# kolsky calibrate: targets measured by hand at known scales of a small disc
+# and a small block, reached from scale 1 and the scales recovered; the
+# calibrated files reproduce the runs; resumed; bad calibration files.
+if(brazilian IN_LIST KOLSKY_SCENES AND uniaxial_compression IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.calibrate_recovers_known_scales
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/brazilian_static.prm ${CMAKE_CURRENT_SOURCE_DIR}/uniaxial_compression.prm
+            ${CMAKE_CURRENT_BINARY_DIR}/calibrate)
+  set_tests_properties(scene.calibrate_recovers_known_scales PROPERTIES TIMEOUT 1500)
+endif()
