@@ -7,6 +7,7 @@
 #include <kolsky/core/input_error.h>
 #include <kolsky/dem/measurement.h>
 #include <kolsky/scenes/brazilian.h>
+#include <kolsky/scenes/dem_guards.h>
 #include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
@@ -18,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <numeric>
 #include <type_traits>
 
@@ -279,6 +281,8 @@ namespace kolsky::scenes
       std::vector<dem::StrainGauge> gauges_;
       double dt_ = 0, stable_ = 0;
       std::string limiter_;
+      Domain domain_; // the escape guard's, from the specimen as built
+      std::unique_ptr<RunGuard> guard_;
       io::TimeSeries *series_ = nullptr;
       double next_sample_ = 0, next_checkpoint_ = 0; // the clocks of the series rows and the checkpoints
 
@@ -334,6 +338,7 @@ namespace kolsky::scenes
                                (disc_.rectangle ? "rectangular block" : "disc") + "; the " + scene_ +
                                " scene loads a " + (uniaxial_ ? "block" : "disc"));
       model_ = disc_.model.get();
+      domain_ = escape_domain(*model_, s_.integration.escape_margin);
       add_dem_series(snapshots_, *model_, 0.0);
       const double thickness = model_->thickness(), diameter = disc_.diameter;
       length_ = disc_.x_max - disc_.x_min;
@@ -485,7 +490,15 @@ namespace kolsky::scenes
       closing.name = "platens closing";
       closing.goes_on = [this](double t) { return !failed_ && t < s_.max_time; };
       closing.step = [this] { return step(); };
-      closing.samplers = {[this](double t) {
+      dem::Model &model = *model_;
+      guard_ = std::make_unique<RunGuard>(
+        model, s_.integration, domain_, dt_,
+        RunGuard::StepSource{[&model] { return model.stable_time_step(); },
+                             [&model] { return model.stable_time_step_limiter(); }, !(s_.integration.time_step > 0),
+                             "the DEM step", "lower Integration/Time step, or set it to 0 (the stable step, "
+                                             "followed down as it falls)"});
+      closing.samplers = {[this](double t) { (*guard_)(t); },
+                          [this](double t) {
                             if (t >= next_sample_ || failed_)
                               {
                                 next_sample_ += s_.sample_interval;
@@ -507,6 +520,7 @@ namespace kolsky::scenes
         }
       closing.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
       loop.run(closing);
+      guard_->report(S);
       loop_seconds_ = std::chrono::duration<double>(clock_type::now() - loop_start).count();
       analysis_start_ = clock_type::now();
       S.set(uniaxial_ ? "specimen_failed" : "disc_failed", failed_);

@@ -57,4 +57,118 @@ namespace kolsky::scenes
     const auto &radius = model.particles().radius;
     return radius.empty() ? std::numeric_limits<double>::infinity() : *std::min_element(radius.begin(), radius.end());
   }
+
+  Domain escape_domain(const dem::Model &model, double margin)
+  {
+    const dem::Particles &p = model.particles();
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    Domain d{inf, -inf, inf, -inf};
+    for (std::size_t q = 0; q < p.size(); ++q)
+      {
+        d.x_min = std::min(d.x_min, p.x[q] - p.radius[q]), d.x_max = std::max(d.x_max, p.x[q] + p.radius[q]);
+        d.y_min = std::min(d.y_min, p.y[q] - p.radius[q]), d.y_max = std::max(d.y_max, p.y[q] + p.radius[q]);
+      }
+    if (p.size() == 0)
+      return {-inf, inf, -inf, inf};
+    const double grow = margin * std::max(d.x_max - d.x_min, d.y_max - d.y_min);
+    return {d.x_min - grow, d.x_max + grow, d.y_min - grow, d.y_max + grow};
+  }
+
+  namespace
+  {
+    std::size_t wall_contacts(const dem::Model &model)
+    {
+      std::size_t n = 0;
+      for (std::size_t w = 0; w < model.wall_count(); ++w)
+        n += model.wall_contact_count(w);
+      return n;
+    }
+  } // namespace
+
+  RunGuard::RunGuard(const dem::Model &model, const Integration &settings, const Domain &domain, double &dt,
+                     StepSource step)
+    : model_(model)
+    , settings_(settings)
+    , domain_(domain)
+    , dt_(dt)
+    , step_(std::move(step))
+    , rebuilds_seen_(model.rebuild_count())
+    , contacts_at_start_(model.contacts().size())
+    , wall_contacts_at_start_(wall_contacts(model))
+    , start_stable_(step_.stable())
+    , smallest_(dt)
+  {}
+
+  void RunGuard::operator()(double t)
+  {
+    if (++calls_ % settings_.guard_interval != 0)
+      return;
+    check_escape(t);
+    if (model_.rebuild_count() != rebuilds_seen_)
+      {
+        rebuilds_seen_ = model_.rebuild_count();
+        ++step_checks_;
+        check_step(t);
+      }
+  }
+
+  void RunGuard::check_escape(double t) const
+  {
+    const dem::Particles &p = model_.particles();
+    const double travel_limit = settings_.escape_travel;
+    for (std::size_t q = 0; q < p.size(); ++q)
+      {
+        if ((p.fixity[q] & (dem::fix_x | dem::fix_y)) == (dem::fix_x | dem::fix_y))
+          continue; // driven: its travel is the wall-travel check's
+        const double x = p.x[q], y = p.y[q], speed = std::hypot(p.vx[q], p.vy[q]);
+        const bool outside = !(x >= domain_.x_min && x <= domain_.x_max && y >= domain_.y_min && y <= domain_.y_max);
+        const bool too_fast = !(speed * dt_ <= travel_limit * p.radius[q]);
+        if (!outside && !too_fast)
+          continue;
+        const std::string where = "particle " + std::to_string(q) + " (radius " + message_number(p.radius[q]) +
+                                  " m) at (" + message_number(x) + ", " + message_number(y) + ") m, moving at " +
+                                  message_number(speed) + " m/s, ";
+        if (outside)
+          throw core::RunAborted("escape: " + where + "left the domain [" + message_number(domain_.x_min) + ", " +
+                                 message_number(domain_.x_max) + "] x [" + message_number(domain_.y_min) + ", " +
+                                 message_number(domain_.y_max) + "] m (the specimen grown by Integration/Escape margin = " +
+                                 message_number(settings_.escape_margin) + " of its size) at t = " +
+                                 message_number(t) + " s: a blow-up or a load no test reaches");
+        throw core::RunAborted("escape: " + where + "moves " + message_number(speed * dt_ / p.radius[q]) +
+                               " of its radius in one step of " + message_number(dt_) +
+                               " s, more than Integration/Escape travel = " + message_number(travel_limit) +
+                               " at t = " + message_number(t) + " s: a blow-up or a load no test reaches");
+      }
+  }
+
+  void RunGuard::check_step(double t)
+  {
+    const double stable = step_.stable();
+    if (dt_ <= stable)
+      return;
+    if (step_.follows_stable && stable > 0)
+      {
+        dt_ = stable;
+        smallest_ = std::min(smallest_, stable);
+        if (changes_++ == 0)
+          first_change_ = t;
+        return;
+      }
+    throw core::RunAborted(
+      "stable step: " + step_.what + " in use " + message_number(dt_) + " s exceeds the stable step " +
+      message_number(stable) + " s computed again at t = " + message_number(t) + " s (" +
+      message_number(start_stable_) + " s at the start; the contact list holds " +
+      std::to_string(model_.contacts().size()) + " contacts and " + std::to_string(wall_contacts(model_)) +
+      " particles touch a wall, against " + std::to_string(contacts_at_start_) + " and " +
+      std::to_string(wall_contacts_at_start_) + " at the start; " + step_.limiter() + "): " + step_.advice);
+  }
+
+  void RunGuard::report(io::Summary &s) const
+  {
+    s.set("time_step.changes", std::size_t(changes_));
+    s.set("time_step.smallest_s", smallest_);
+    s.set("time_step.first_change_s", first_change_);
+    s.set("time_step.checks", std::size_t(step_checks_));
+    s.set("guards.escape_domain_m", std::vector<double>{domain_.x_min, domain_.x_max, domain_.y_min, domain_.y_max});
+  }
 } // namespace kolsky::scenes

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 
 namespace kolsky::scenes
 {
@@ -150,12 +151,11 @@ namespace kolsky::scenes
         }
         {
           auto s = prm.subsection("Integration");
-          Integration integration;
-          integration.parse(prm);
-          dt_      = integration.time_step;
-          energy_limit_ = integration.energy_growth_limit;
-          time_step_setting_ = integration.time_step_setting;
-          damping_ = integration.local_damping;
+          integration_.parse(prm);
+          dt_      = integration_.time_step;
+          energy_limit_ = integration_.energy_growth_limit;
+          time_step_setting_ = integration_.time_step_setting;
+          damping_ = integration_.local_damping;
           end_     = prm.get_double("End time");
           safety_  = prm.get_double("Safety factor");
           viscous_ = prm.get_double("Viscous damping");
@@ -202,6 +202,7 @@ namespace kolsky::scenes
       double sample_ = 0, checkpoint_ = 0;
       std::string restart_;
       double energy_limit_ = 0.05;
+      Integration integration_; // the guards' entries
       std::string drive_setting_, time_step_setting_; // to lead messages about the speed and the step
       RestartIdentity identity_;
       std::shared_ptr<const core::Checkpoint> restart_checkpoint_; // read and checked at parse time
@@ -251,6 +252,8 @@ namespace kolsky::scenes
       double h0_ = 0, width_ = 0;
       io::TimeSeries *energy_series_ = nullptr, *load_series_ = nullptr;
       Snapshots snapshots_;
+      Domain domain_; // the escape guard's, from the lattice as built
+      std::unique_ptr<RunGuard> guard_;
 
       // the response after the last step
       double f_top_ = 0, f_bottom_ = 0, stress_ = 0, strain_ = 0;
@@ -305,6 +308,7 @@ namespace kolsky::scenes
       l_ = s_.hex_ ? dem::add_hexagonal_lattice(*model_, s_.columns_, s_.rows_, s_.radius_, s_.density_)
                    : dem::add_square_lattice(*model_, s_.columns_, s_.rows_, s_.radius_, s_.density_);
       bonds_ = model_->bond_touching_pairs(1e-6 * s_.radius_, s_.params_, s_.seed_);
+      domain_ = escape_domain(*model_, s_.integration_.escape_margin);
       add_dem_series(snapshots_, *model_, 0.0);
     }
 
@@ -435,6 +439,13 @@ namespace kolsky::scenes
       phase.name = "loading";
       phase.goes_on = [this](double t) { return !stopped_ && t < s_.end_ - 0.5 * dt_; };
       phase.step = [this] { return step(); };
+      guard_ = std::make_unique<RunGuard>(
+        model, s_.integration_, domain_, dt_,
+        RunGuard::StepSource{[&model] { return model.stable_time_step(); },
+                             [&model] { return model.stable_time_step_limiter(); }, !(s_.dt_ > 0), "the DEM step",
+                             "lower Integration/Time step, or set it to 0 (the stable step, followed down as it "
+                             "falls)"});
+      phase.samplers.push_back([this](double t) { (*guard_)(t); });
       if (s_.sample_ > 0)
         phase.samplers.push_back([this](double t) {
           if (t >= next_sample_)
@@ -471,6 +482,7 @@ namespace kolsky::scenes
           });
         }
       loop.run(phase);
+      guard_->report(ctx_.summary);
       model.write_cracks(ctx_.results, "/dem/cracks");
       ctx_.results.flush();
     }

@@ -21,6 +21,18 @@ namespace kolsky::scenes
       prm.declare("Energy growth limit", "0.05", Double(0),
                   "Stop with an error when the DEM energy balance residual exceeds this fraction of the input "
                   "work (a numerical blow-up).");
+    prm.declare("Escape margin", "1", Double(0),
+                "Stop with an error when a free particle leaves the specimen's extent (at the build) grown on "
+                "every side by this multiple of its larger side: a particle flung out by a blow-up or a load "
+                "no test reaches.");
+    prm.declare("Escape travel", "0.5", Double(0),
+                "Stop with an error when a free particle moves more than this share of its radius in one step: "
+                "its contacts then overlap by a radius between two force updates, which no finite physical case "
+                "reaches (a fragment at 100 m/s moves a few hundredths of its radius a step).");
+    prm.declare("Guard interval", "10", dealii::Patterns::Integer(1),
+                "Steps between two escape checks; the stable step is computed again at such a check when the "
+                "contact list was rebuilt since the last (new contacts, wall contacts, crushing): a step in use "
+                "above it stops the run, or becomes it when Time step = 0.");
   }
 
   void Integration::parse(const core::ParameterSet &prm, bool energy_guard)
@@ -30,6 +42,9 @@ namespace kolsky::scenes
     local_damping = prm.get_double("Local damping");
     if (energy_guard)
       energy_growth_limit = prm.get_positive("Energy growth limit");
+    escape_margin = prm.get_positive("Escape margin");
+    escape_travel = prm.get_positive("Escape travel");
+    guard_interval = unsigned(prm.get_integer("Guard interval"));
   }
 
   void SpecimenGaugePlaces::declare(core::ParameterSet &prm)

@@ -16,6 +16,7 @@
 #include <kolsky/fem/bar_input.h>
 #include <kolsky/fem/striker.h>
 #include <kolsky/grains/specimen_file.h>
+#include <kolsky/scenes/dem_guards.h>
 #include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
@@ -343,6 +344,8 @@ namespace kolsky::scenes
       // the parts
       grains::DiscSpecimen disc_;
       dem::Model *model_ = nullptr;
+      Domain domain_; // the escape guard's, from the disc as built
+      std::unique_ptr<RunGuard> guard_;
       double thickness_ = 0, diameter_ = 0, flattening_ = 0;
       dem::Vec2 disc_centre_;
       std::unique_ptr<ShpbBar> incident_, transmitted_;
@@ -415,6 +418,8 @@ namespace kolsky::scenes
           disc_ = grains::make_disc_specimen(specimen_context(ctx_), s_.source, s_.recipe, options);
         }
       model_ = disc_.model.get();
+      if (model_)
+        domain_ = escape_domain(*model_, s_.integration.escape_margin);
       thickness_ = with_specimen_ ? model_->thickness() : s_.recipe.thickness();
       diameter_ = with_specimen_ ? disc_.diameter : 0.05;
       disc_centre_ = disc_.centre();
@@ -688,6 +693,7 @@ namespace kolsky::scenes
           if (from <= 1)
             {
               const PhaseTiming timing = loop.run(with_checkpoints(coupled_phase()));
+              guard_->report(S);
               output_seconds_ += timing.sampling;
               const double coupled_seconds = timing.wall - timing.sampling;
               dem_seconds_ = coupled_->timing().dem;
@@ -805,7 +811,17 @@ namespace kolsky::scenes
       };
       // The clock of the DEM rows is the run's own member, so that a
       // checkpoint holds it.
+      // The coupled step is the bars' too (their explicit FE is set to it), so
+      // a stable step that falls below it stops the run rather than shrinking it.
+      guard_ = std::make_unique<RunGuard>(
+        *model_, s_.integration, domain_, dt_coupled_,
+        RunGuard::StepSource{[this] { return coupled_->stable_time_step(); },
+                             [this] { return coupled_->stable_time_step_limiter(); }, false, "the coupled step",
+                             s_.integration.time_step > 0
+                               ? "lower Integration/Time step"
+                               : "set Integration/Time step below the stable step this run reached"});
       phase.samplers = {[this](double t) { check_face_travel(t); },
+                        [this](double t) { (*guard_)(t); },
                         [this](double t) {
                           if (t >= next_dem_sample_)
                             {

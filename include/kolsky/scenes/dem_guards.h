@@ -1,12 +1,18 @@
 #pragma once
 
 // The guards every DEM scene keeps on its run: the state stays finite and
-// its energy balanced while it runs, and before it runs, no wall or held
-// particle is driven so fast that it passes through the particles in a few
-// steps, and the step the file asks for is stable.
+// its energy balanced while it runs, no particle leaves the domain or moves
+// a large share of its radius in one step, the step stays stable as the
+// contacts change, and before it runs, no wall or held particle is driven so
+// fast that it passes through the particles in a few steps, and the step the
+// file asks for is stable (doc/model.md 2.4, "Guards").
 
 #include <kolsky/dem/model.h>
+#include <kolsky/io/summary.h>
+#include <kolsky/scenes/parameter_blocks.h>
 
+#include <cstdint>
+#include <functional>
 #include <string>
 
 namespace kolsky::scenes
@@ -42,4 +48,71 @@ namespace kolsky::scenes
 
   /// The smallest particle radius of the model, m.
   double smallest_radius(const dem::Model &model);
+
+  /// The box the particles of a run stay in, m.
+  struct Domain
+  {
+    double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+  };
+
+  /// The specimen's extent (its particles with their radii) grown on every
+  /// side by `margin` times its larger side. Taken when the specimen is
+  /// built, so that a restarted run keeps the box of the run it continues.
+  Domain escape_domain(const dem::Model &model, double margin);
+
+  /// The checks a DEM run makes every Integration/Guard interval steps, as
+  /// a sampler of its time loop:
+  /// - escape: a free particle outside the domain, or moving more than
+  ///   Integration/Escape travel of its radius in one step (a speed no
+  ///   finite physical case reaches: the contacts no longer resolve it);
+  /// - the stable step, computed again whenever the contact list was
+  ///   rebuilt since the last check (new contacts, wall contacts, particles
+  ///   crowding in as the specimen crushes): a step in use above it stops
+  ///   the run, or, when the scene takes the stable step itself, becomes it
+  ///   (velocity Verlet takes a new step between two whole steps, and the
+  ///   energy account integrates each step's work with that step's length).
+  /// Each stop throws core::RunAborted with one line naming the particle or
+  /// the step, and what changed.
+  class RunGuard
+  {
+  public:
+    /// Where the stable step comes from: the DEM model's, or a coupling's
+    /// that includes it.
+    struct StepSource
+    {
+      std::function<double()> stable;       ///< the stable step now, s
+      std::function<std::string()> limiter; ///< the sentence naming what limits it
+      /// true: the step in use follows the stable step down (Time step = 0);
+      /// false: a step above it stops the run.
+      bool follows_stable = false;
+      /// What the step is ("the DEM step", "the coupled step"), and what to
+      /// do about a stop, for the message.
+      std::string what = "the time step", advice;
+    };
+
+    /// `dt` is the scene's step in use, which the guard may lower.
+    RunGuard(const dem::Model &model, const Integration &settings, const Domain &domain, double &dt,
+             StepSource step);
+
+    /// The sampler: checks every Guard interval calls.
+    void operator()(double t);
+
+    /// time_step.changes, time_step.smallest_s, time_step.first_change_s,
+    /// time_step.checks (the re-checks made),
+    /// guards.escape_domain_m (x_min, x_max, y_min, y_max).
+    void report(io::Summary &summary) const;
+
+  private:
+    void check_escape(double t) const;
+    void check_step(double t);
+
+    const dem::Model &model_;
+    const Integration &settings_;
+    Domain domain_;
+    double &dt_;
+    StepSource step_;
+    std::uint64_t calls_ = 0, rebuilds_seen_ = 0, changes_ = 0, step_checks_ = 0;
+    std::size_t contacts_at_start_ = 0, wall_contacts_at_start_ = 0;
+    double start_stable_ = 0, first_change_ = -1, smallest_ = 0;
+  };
 } // namespace kolsky::scenes

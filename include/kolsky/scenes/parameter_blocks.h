@@ -15,12 +15,15 @@ namespace kolsky::scenes
   void declare_time_step(core::ParameterSet &prm, const std::string &documentation = "");
 
   /// Subsection "Integration" of a DEM run: the step, PFC local damping and
-  /// the guard on the energy balance.
+  /// the guards on the run (scenes::RunGuard, check_dem_state).
   struct Integration
   {
     double time_step = 0;              ///< [s]; 0 = the stable step
     double local_damping = 0;          ///< PFC alpha
     double energy_growth_limit = 0.05; ///< share of the input work
+    double escape_margin = 1.0;        ///< domain = specimen grown by this times its size on each side
+    double escape_travel = 0.5;        ///< largest share of its radius a particle moves in one step
+    unsigned guard_interval = 10;      ///< steps between the escape and stable-step checks
     /// core::ParameterSet::setting of "Time step", to lead a message about
     /// the step the run then finds unstable.
     std::string time_step_setting;
