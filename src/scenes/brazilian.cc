@@ -283,6 +283,7 @@ namespace kolsky::scenes
       std::string limiter_;
       Domain domain_; // the escape guard's, from the specimen as built
       std::unique_ptr<RunGuard> guard_;
+      RunGuard::State guard_state_; // in the checkpoint
       io::TimeSeries *series_ = nullptr;
       double next_sample_ = 0, next_checkpoint_ = 0; // the clocks of the series rows and the checkpoints
 
@@ -422,6 +423,7 @@ namespace kolsky::scenes
       io.pod(run.peak_), io.pod(run.peak_time_), io.pod(run.peak_left_), io.pod(run.peak_right_);
       io.pod(run.shear_), io.pod(run.cracks_seen_);
       io.pod(run.next_sample_), io.pod(run.next_checkpoint_);
+      io.pod(run.guard_state_);
     }
 
     void PlatenTestRun::save_checkpoint() const
@@ -443,7 +445,8 @@ namespace kolsky::scenes
       S.set("platens.velocity_m_per_s", s_.platens.velocity);
       S.set("platens.friction", s_.platens.friction);
       S.set("integration.local_damping", damping);
-      S.set("time_step.s", dt_);
+      // the step the run started with (a restart continues at the one in use)
+      S.set("time_step.s", guard_state_.started ? guard_state_.step_at_start : dt_);
       S.set("time_step.stable_s", stable_);
       S.set("time_step.limited_by", limiter_);
       std::cout << scene_ << ": " << model.particles().size() << " particles in " << disc_.grains
@@ -492,7 +495,7 @@ namespace kolsky::scenes
       closing.step = [this] { return step(); };
       dem::Model &model = *model_;
       guard_ = std::make_unique<RunGuard>(
-        model, s_.integration, domain_, dt_,
+        model, s_.integration, domain_, dt_, guard_state_,
         RunGuard::StepSource{[&model] { return model.stable_time_step(); },
                              [&model] { return model.stable_time_step_limiter(); }, !(s_.integration.time_step > 0),
                              "the DEM step", "lower Integration/Time step, or set it to 0 (the stable step, "

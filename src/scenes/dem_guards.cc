@@ -86,28 +86,33 @@ namespace kolsky::scenes
   } // namespace
 
   RunGuard::RunGuard(const dem::Model &model, const Integration &settings, const Domain &domain, double &dt,
-                     StepSource step)
+                     State &state, StepSource step)
     : model_(model)
     , settings_(settings)
     , domain_(domain)
     , dt_(dt)
+    , state_(state)
     , step_(std::move(step))
-    , rebuilds_seen_(model.rebuild_count())
-    , contacts_at_start_(model.contacts().size())
-    , wall_contacts_at_start_(wall_contacts(model))
-    , start_stable_(step_.stable())
-    , smallest_(dt)
-  {}
+  {
+    if (state_.started)
+      return;
+    state_.started = 1;
+    state_.rebuilds_seen = model.rebuild_count();
+    state_.contacts_at_start = model.contacts().size();
+    state_.wall_contacts_at_start = wall_contacts(model);
+    state_.stable_at_start = step_.stable();
+    state_.step_at_start = state_.smallest = dt;
+  }
 
   void RunGuard::operator()(double t)
   {
-    if (++calls_ % settings_.guard_interval != 0)
+    if (++state_.calls % settings_.guard_interval != 0)
       return;
     check_escape(t);
-    if (model_.rebuild_count() != rebuilds_seen_)
+    if (model_.rebuild_count() != state_.rebuilds_seen)
       {
-        rebuilds_seen_ = model_.rebuild_count();
-        ++step_checks_;
+        state_.rebuilds_seen = model_.rebuild_count();
+        ++state_.checks;
         check_step(t);
       }
   }
@@ -149,26 +154,26 @@ namespace kolsky::scenes
     if (step_.follows_stable && stable > 0)
       {
         dt_ = stable;
-        smallest_ = std::min(smallest_, stable);
-        if (changes_++ == 0)
-          first_change_ = t;
+        state_.smallest = std::min(state_.smallest, stable);
+        if (state_.changes++ == 0)
+          state_.first_change = t;
         return;
       }
     throw core::RunAborted(
       "stable step: " + step_.what + " in use " + message_number(dt_) + " s exceeds the stable step " +
       message_number(stable) + " s computed again at t = " + message_number(t) + " s (" +
-      message_number(start_stable_) + " s at the start; the contact list holds " +
+      message_number(state_.stable_at_start) + " s at the start; the contact list holds " +
       std::to_string(model_.contacts().size()) + " contacts and " + std::to_string(wall_contacts(model_)) +
-      " particles touch a wall, against " + std::to_string(contacts_at_start_) + " and " +
-      std::to_string(wall_contacts_at_start_) + " at the start; " + step_.limiter() + "): " + step_.advice);
+      " particles touch a wall, against " + std::to_string(state_.contacts_at_start) + " and " +
+      std::to_string(state_.wall_contacts_at_start) + " at the start; " + step_.limiter() + "): " + step_.advice);
   }
 
   void RunGuard::report(io::Summary &s) const
   {
-    s.set("time_step.changes", std::size_t(changes_));
-    s.set("time_step.smallest_s", smallest_);
-    s.set("time_step.first_change_s", first_change_);
-    s.set("time_step.checks", std::size_t(step_checks_));
+    s.set("time_step.changes", std::size_t(state_.changes));
+    s.set("time_step.smallest_s", state_.smallest);
+    s.set("time_step.first_change_s", state_.first_change);
+    s.set("time_step.checks", std::size_t(state_.checks));
     s.set("guards.escape_domain_m", std::vector<double>{domain_.x_min, domain_.x_max, domain_.y_min, domain_.y_max});
   }
 } // namespace kolsky::scenes

@@ -254,6 +254,7 @@ namespace kolsky::scenes
       Snapshots snapshots_;
       Domain domain_; // the escape guard's, from the lattice as built
       std::unique_ptr<RunGuard> guard_;
+      RunGuard::State guard_state_; // in the checkpoint
 
       // the response after the last step
       double f_top_ = 0, f_bottom_ = 0, stress_ = 0, strain_ = 0;
@@ -366,6 +367,7 @@ namespace kolsky::scenes
       io.pod(run.probe_peak_), io.pod(run.probe_time_), io.pod(run.first_crack_time_);
       io.pod(run.sxx_), io.pod(run.sxy_), io.pod(run.fit_points_), io.pod(run.steps_);
       io.pod(run.next_sample_), io.pod(run.next_checkpoint_);
+      io.pod(run.guard_state_);
     }
 
     void LatticeRun::save_checkpoint() const
@@ -440,7 +442,7 @@ namespace kolsky::scenes
       phase.goes_on = [this](double t) { return !stopped_ && t < s_.end_ - 0.5 * dt_; };
       phase.step = [this] { return step(); };
       guard_ = std::make_unique<RunGuard>(
-        model, s_.integration_, domain_, dt_,
+        model, s_.integration_, domain_, dt_, guard_state_,
         RunGuard::StepSource{[&model] { return model.stable_time_step(); },
                              [&model] { return model.stable_time_step_limiter(); }, !(s_.dt_ > 0), "the DEM step",
                              "lower Integration/Time step, or set it to 0 (the stable step, followed down as it "

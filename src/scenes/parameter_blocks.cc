@@ -22,7 +22,7 @@ namespace kolsky::scenes
                   "Stop with an error when the DEM energy balance residual exceeds this fraction of the input "
                   "work (a numerical blow-up).");
     prm.declare("Escape margin", "1", Double(0),
-                "Stop with an error when a free particle leaves the specimen's extent (at the build) grown on "
+                "Stop with an error when the centre of a free particle leaves the specimen's extent (at the build) grown on "
                 "every side by this multiple of its larger side: a particle flung out by a blow-up or a load "
                 "no test reaches.");
     prm.declare("Escape travel", "0.5", Double(0),

@@ -346,6 +346,7 @@ namespace kolsky::scenes
       dem::Model *model_ = nullptr;
       Domain domain_; // the escape guard's, from the disc as built
       std::unique_ptr<RunGuard> guard_;
+      RunGuard::State guard_state_; // in the checkpoint
       double thickness_ = 0, diameter_ = 0, flattening_ = 0;
       dem::Vec2 disc_centre_;
       std::unique_ptr<ShpbBar> incident_, transmitted_;
@@ -739,6 +740,7 @@ namespace kolsky::scenes
       io.vec(run.sg_time_), io.vec(run.face_time_), io.vec(run.force_in_), io.vec(run.force_out_);
       io.pod(run.crack_counts_), io.pod(run.cracks_seen_);
       io.pod(run.largest_face_travel_);
+      io.pod(run.guard_state_);
     }
 
     void ShpbRun::save_checkpoint() const
@@ -814,7 +816,7 @@ namespace kolsky::scenes
       // The coupled step is the bars' too (their explicit FE is set to it), so
       // a stable step that falls below it stops the run rather than shrinking it.
       guard_ = std::make_unique<RunGuard>(
-        *model_, s_.integration, domain_, dt_coupled_,
+        *model_, s_.integration, domain_, dt_coupled_, guard_state_,
         RunGuard::StepSource{[this] { return coupled_->stable_time_step(); },
                              [this] { return coupled_->stable_time_step_limiter(); }, false, "the coupled step",
                              s_.integration.time_step > 0

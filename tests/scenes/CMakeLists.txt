@@ -277,7 +277,8 @@ endif()
 # built to trigger each with exit 3, one line, a flushed run.h5 and the
 # summary's reason; a run at Time step = 0 follows the stable step down; the
 # shipped lattice, disc and block files run without a guard firing.
-if(dem_lattice IN_LIST KOLSKY_SCENES AND brazilian IN_LIST KOLSKY_SCENES AND uniaxial_compression IN_LIST KOLSKY_SCENES)
+if(dem_lattice IN_LIST KOLSKY_SCENES AND brazilian IN_LIST KOLSKY_SCENES AND uniaxial_compression IN_LIST KOLSKY_SCENES
+   AND shpb IN_LIST KOLSKY_SCENES)
   add_test(NAME scene.guards
     COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/guards_test.py $<TARGET_FILE:kolsky> ${CMAKE_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/guards)

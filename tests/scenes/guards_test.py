@@ -63,6 +63,8 @@ def check_stop(name, code, output, summary, folder, prefix, rows_before=True):
     with h5py.File(os.path.join(folder, 'run.h5'), 'r') as f:
         rows, latest = 0, -1.0
         for group in f['series'].values():
+            if 'time' not in group:
+                continue  # shpb's specimen gauges run on the time from the front's arrival
             t = group['time'][()]
             rows += len(t)
             if len(t):
@@ -179,6 +181,13 @@ def main():
     code, out, s = run(kolsky, os.path.join(here, 'uniaxial_compression.prm'), folder,
                        'Integration/Escape margin=1e-7')
     check_stop('escape (block)', code, out, s, folder, 'escape: particle ')
+
+    # Escape in the SHPB's coupled phase: a travel limit of 1e-6 radius a
+    # step, which the elastic disc's particles pass once the pulse moves them
+    # (the wiring of the guard in shpb).
+    folder = os.path.join(work, 'shpb_escape')
+    code, out, s = run(kolsky, os.path.join(here, 'shpb_elastic_disc.prm'), folder, 'Integration/Escape travel=1e-6')
+    check_stop('escape (shpb)', code, out, s, folder, 'escape: particle ')
 
     # Never on the shipped files: the lattice pulse to its end, the static
     # disc and block for their first steps.

@@ -90,8 +90,21 @@ namespace kolsky::scenes
       std::string what = "the time step", advice;
     };
 
-    /// `dt` is the scene's step in use, which the guard may lower.
-    RunGuard(const dem::Model &model, const Integration &settings, const Domain &domain, double &dt,
+    /// What the guard counts and keeps between its checks, held by the
+    /// scene so that a checkpoint keeps it (a restarted run checks at the
+    /// steps the uninterrupted one does, and reports the same counts).
+    struct State
+    {
+      std::uint64_t started = 0; // a word, as every field, so that the checkpoint holds no padding
+      std::uint64_t calls = 0, rebuilds_seen = 0, changes = 0, checks = 0;
+      std::uint64_t contacts_at_start = 0, wall_contacts_at_start = 0;
+      double step_at_start = 0, stable_at_start = 0, first_change = -1, smallest = 0;
+    };
+
+    /// `dt` is the scene's step in use, which the guard may lower; `state`
+    /// starts at the run's first step (a default State) or is the one a
+    /// checkpoint restored.
+    RunGuard(const dem::Model &model, const Integration &settings, const Domain &domain, double &dt, State &state,
              StepSource step);
 
     /// The sampler: checks every Guard interval calls.
@@ -110,9 +123,7 @@ namespace kolsky::scenes
     const Integration &settings_;
     Domain domain_;
     double &dt_;
+    State &state_;
     StepSource step_;
-    std::uint64_t calls_ = 0, rebuilds_seen_ = 0, changes_ = 0, step_checks_ = 0;
-    std::size_t contacts_at_start_ = 0, wall_contacts_at_start_ = 0;
-    double start_stable_ = 0, first_change_ = -1, smallest_ = 0;
   };
 } // namespace kolsky::scenes
