@@ -521,7 +521,11 @@ namespace kolsky::scenes
               }
           });
         }
-      closing.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
+      // the cracks so far, beside the flushed series, and the guards' counts
+      closing.on_abort = [this] {
+        model_->write_cracks(ctx_.results);
+        guard_->report(S);
+      };
       loop.run(closing);
       guard_->report(S);
       loop_seconds_ = std::chrono::duration<double>(clock_type::now() - loop_start).count();

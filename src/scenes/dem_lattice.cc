@@ -470,7 +470,11 @@ namespace kolsky::scenes
             stopped_ = true;
           }
       });
-      phase.on_abort = [this] { model_->write_cracks(ctx_.results, "/dem/cracks"); }; // beside the flushed series
+      // the cracks so far, beside the flushed series, and the guards' counts
+      phase.on_abort = [this] {
+        model_->write_cracks(ctx_.results, "/dem/cracks");
+        guard_->report(ctx_.summary);
+      };
       if (s_.checkpoint_ > 0)
         {
           if (!s_.restart_checkpoint_)

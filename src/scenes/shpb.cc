@@ -832,7 +832,11 @@ namespace kolsky::scenes
                             }
                         },
                         [this](double) { ctx_.results.flush_if_due(); }};
-      phase.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
+      // the cracks so far, beside the flushed series, and the guards' counts
+      phase.on_abort = [this] {
+        model_->write_cracks(ctx_.results);
+        guard_->report(S);
+      };
       return phase;
     }
 

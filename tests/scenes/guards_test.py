@@ -75,6 +75,8 @@ def check_stop(name, code, output, summary, folder, prefix, rows_before=True):
         check(end is not None and latest <= end * (1 + 1e-9),
               '%s: no row past the stop at t = %s s (last %g s)' % (name, end, latest))
         check('summary.json' in f, '%s: run.h5 holds the summary' % name)
+    check('checks' in summary.get('time_step', {}) and 'escape_domain_m' in summary.get('guards', {}),
+          '%s: the summary holds the guards\' counts and domain' % name)
     return reason
 
 
