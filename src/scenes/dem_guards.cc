@@ -168,12 +168,12 @@ namespace kolsky::scenes
       std::to_string(state_.wall_contacts_at_start) + " at the start; " + step_.limiter() + "): " + step_.advice);
   }
 
-  void RunGuard::report(io::Summary &s) const
+  void RunGuard::report(io::Summary &s, const State &state, const Domain &domain)
   {
-    s.set("time_step.changes", std::size_t(state_.changes));
-    s.set("time_step.smallest_s", state_.smallest);
-    s.set("time_step.first_change_s", state_.first_change);
-    s.set("time_step.checks", std::size_t(state_.checks));
-    s.set("guards.escape_domain_m", std::vector<double>{domain_.x_min, domain_.x_max, domain_.y_min, domain_.y_max});
+    s.set("time_step.changes", std::size_t(state.changes));
+    s.set("time_step.smallest_s", state.smallest);
+    s.set("time_step.first_change_s", state.first_change);
+    s.set("time_step.checks", std::size_t(state.checks));
+    s.set("guards.escape_domain_m", std::vector<double>{domain.x_min, domain.x_max, domain.y_min, domain.y_max});
   }
 } // namespace kolsky::scenes

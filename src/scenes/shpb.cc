@@ -694,7 +694,6 @@ namespace kolsky::scenes
           if (from <= 1)
             {
               const PhaseTiming timing = loop.run(with_checkpoints(coupled_phase()));
-              guard_->report(S);
               output_seconds_ += timing.sampling;
               const double coupled_seconds = timing.wall - timing.sampling;
               dem_seconds_ = coupled_->timing().dem;
@@ -703,6 +702,7 @@ namespace kolsky::scenes
             }
           phase_ = 2;
           bar_seconds_ += loop.run(with_checkpoints(bars_alone("bars alone (faces released)", t_end_))).wall;
+          RunGuard::report(S, guard_state_, domain_);
         }
       else
         {
@@ -813,15 +813,19 @@ namespace kolsky::scenes
       };
       // The clock of the DEM rows is the run's own member, so that a
       // checkpoint holds it.
-      // The coupled step is the bars' too (their explicit FE is set to it), so
-      // a stable step that falls below it stops the run rather than shrinking it.
+      // Both couplings pass the step to the bars' kicks and drifts at every
+      // step, so the coupled step may follow the stable step down as the
+      // disc's contacts stiffen it; a restarted run continues at the step the
+      // guard had taken.
+      const bool follows = !(s_.integration.time_step > 0);
+      if (follows && guard_state_.changes > 0)
+        dt_coupled_ = guard_state_.smallest;
       guard_ = std::make_unique<RunGuard>(
         *model_, s_.integration, domain_, dt_coupled_, guard_state_,
         RunGuard::StepSource{[this] { return coupled_->stable_time_step(); },
-                             [this] { return coupled_->stable_time_step_limiter(); }, false, "the coupled step",
-                             s_.integration.time_step > 0
-                               ? "lower Integration/Time step"
-                               : "set Integration/Time step below the stable step this run reached"});
+                             [this] { return coupled_->stable_time_step_limiter(); }, follows, "the coupled step",
+                             "lower Integration/Time step, or set it to 0 (the stable step, followed down as it "
+                             "falls)"});
       phase.samplers = {[this](double t) { check_face_travel(t); },
                         [this](double t) { (*guard_)(t); },
                         [this](double t) {

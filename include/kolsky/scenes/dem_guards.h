@@ -113,7 +113,9 @@ namespace kolsky::scenes
     /// time_step.changes, time_step.smallest_s, time_step.first_change_s,
     /// time_step.checks (the re-checks made),
     /// guards.escape_domain_m (x_min, x_max, y_min, y_max).
-    void report(io::Summary &summary) const;
+    void report(io::Summary &summary) const { report(summary, state_, domain_); }
+    /// The same from a state alone (a run restarted past its guarded phase).
+    static void report(io::Summary &summary, const State &state, const Domain &domain);
 
   private:
     void check_escape(double t) const;
