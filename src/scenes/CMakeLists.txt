@@ -1,12 +1,14 @@
 # kolsky_scene(NAME <scene> SOURCES ... MODULES ...): a scene is compiled in
 # when every module it uses is built; scene_list.cc then lists it.
-set(scene_sources scene.cc scene_list.cc frame.cc cases.cc sweep.cc sweep_rate_fits.cc report.cc)
-set(scene_modules kolsky_core kolsky_io kolsky_analysis)
+set(scene_sources scene.cc scene_list.cc frame.cc cases.cc sweep.cc report.cc)
+set(scene_modules kolsky_core kolsky_io)
 set(scene_definitions "")
-# kolsky calibrate takes its steps from analysis/calibration.
+# kolsky calibrate takes its steps from analysis/calibration, a sweep's Rate
+# fits its laws from analysis/rate_study.
 if(TARGET kolsky_analysis)
-  list(APPEND scene_sources calibrate.cc)
+  list(APPEND scene_sources calibrate.cc sweep_rate_fits.cc)
   list(APPEND scene_modules kolsky_analysis)
+  list(APPEND scene_definitions KOLSKY_HAVE_RATE_FITS=1)
 endif()
 macro(kolsky_scene)
   cmake_parse_arguments(S "" "NAME" "SOURCES;MODULES" ${ARGN})

@@ -7,7 +7,9 @@
 #include <kolsky/scenes/frame.h>
 #include <kolsky/scenes/cases.h>
 #include <kolsky/scenes/sweep.h>
-#include <kolsky/scenes/sweep_rate_fits.h>
+#if KOLSKY_HAVE_RATE_FITS
+#  include <kolsky/scenes/sweep_rate_fits.h>
+#endif
 
 #include <deal.II/base/mpi.h>
 
@@ -81,6 +83,10 @@ namespace kolsky::scenes
           }
         if (s.subsections.size() == 1 && s.subsections.front() == "Rate fits")
           {
+#if !KOLSKY_HAVE_RATE_FITS
+            throw core::InputError(where(s) + ": this build has no analysis module, which Rate fits take their "
+                                              "laws from; build it (KOLSKY_MODULES) or leave the subsection out");
+#endif
             SweepRateFits &fits = spec.rate_fits;
             fits.requested = true;
             if (s.entry == "Strain rate key")
@@ -460,6 +466,7 @@ namespace kolsky::scenes
           h5.write_text("/input/sweep.prm", read_text(spec.sweep_file));
           h5.write_text("/input/parameter_file", spec.parameter_file);
           h5.write_text("/input/parameters.prm", read_text(spec.parameter_file));
+#if KOLSKY_HAVE_RATE_FITS
           if (spec.rate_fits.requested)
             {
               // the paper's rate study over the finished cases
@@ -476,6 +483,7 @@ namespace kolsky::scenes
               write_rate_study(h5, study);
               write_atomically(fs::path(spec.folder) / "fits.json", rate_study_json(study, spec.rate_fits));
             }
+#endif
           h5.flush();
         }
       }

@@ -238,10 +238,12 @@ if(bar_wave IN_LIST KOLSKY_SCENES)
     COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py $<TARGET_FILE:kolsky>
             ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep "${KOLSKY_MPIEXEC}")
   set_tests_properties(scene.sweep_resumes_and_spreads_over_ranks PROPERTIES TIMEOUT 600)
-  add_test(NAME scene.sweep_rate_fits_follow_the_table
-    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_rate_fits_test.py $<TARGET_FILE:kolsky>
-            ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep_rate_fits)
-  set_tests_properties(scene.sweep_rate_fits_follow_the_table PROPERTIES TIMEOUT 300)
+  if(TARGET kolsky_analysis)
+    add_test(NAME scene.sweep_rate_fits_follow_the_table
+      COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_rate_fits_test.py $<TARGET_FILE:kolsky>
+              ${CMAKE_CURRENT_SOURCE_DIR}/sweep_bar.prm ${CMAKE_CURRENT_BINARY_DIR}/sweep_rate_fits)
+    set_tests_properties(scene.sweep_rate_fits_follow_the_table PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 
 # Field snapshots: each index lists exactly the files its run wrote, the FE
