@@ -942,12 +942,6 @@ namespace kolsky::scenes
       }
     };
 
-    int calibrate_usage_error(const std::string &message)
-    {
-      std::cerr << "kolsky: error: calibrate: " << message << " (kolsky --help shows the usage)" << std::endl;
-      return core::exit_input_error;
-    }
-
     /// Every scene through its own --validate at the start values.
     void validate_scenes(const CalibrationSpec &spec, const Scenes &scenes, const std::vector<double> &start,
                          unsigned jobs, const fs::path &scratch)
@@ -1296,36 +1290,14 @@ namespace kolsky::scenes
 
   int run_calibrate(int argc, char **argv)
   {
-    // argv: kolsky calibrate CALIBRATION.prm [--jobs N] [--validate]
-    std::string file;
-    unsigned jobs = 0;
-    bool validate_only = false;
-    for (int i = 2; i < argc; ++i)
-      {
-        const std::string a = argv[i];
-        if (a == "--validate")
-          validate_only = true;
-        else if (a == "--jobs")
-          {
-            const std::string v = i + 1 < argc ? argv[++i] : "";
-            if (v.empty() || v.size() > 4 || v.find_first_not_of("0123456789") != std::string::npos || std::stoul(v) == 0)
-              return calibrate_usage_error("--jobs '" + v + "': expected a whole number from 1 to 9999");
-            jobs = unsigned(std::stoul(v));
-          }
-        else if (a.rfind("--", 0) == 0)
-          return calibrate_usage_error("unknown option '" + a + "'");
-        else if (file.empty())
-          file = a;
-        else
-          return calibrate_usage_error("a second calibration file '" + a + "'; give one");
-      }
-    if (file.empty())
-      return calibrate_usage_error("no calibration file given: kolsky calibrate CALIBRATION.prm [--jobs N] [--validate]");
+    cases::CasesCommandLine line;
+    if (!cases::read_cases_command_line(argc, argv, "calibrate", "calibration file", "CALIBRATION.prm", line))
+      return core::exit_input_error;
     std::string command = "kolsky";
     for (int i = 1; i < argc; ++i)
       command += " " + std::string(argv[i]);
     // One thread: the calibration only waits for its runs.
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    return calibrate(file, jobs, validate_only, command, MPI_COMM_WORLD);
+    return calibrate(line.file, line.jobs, line.validate_only, command, MPI_COMM_WORLD);
   }
 } // namespace kolsky::scenes

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -84,6 +85,37 @@ namespace kolsky::scenes::cases
         throw std::runtime_error("cannot write '" + partial.string() + "' (disk full?)");
     }
     fs::rename(partial, path);
+  }
+
+  bool read_cases_command_line(int argc, char **argv, const std::string &word, const std::string &what,
+                               const std::string &placeholder, CasesCommandLine &out)
+  {
+    auto refuse = [&](const std::string &message) {
+      std::cerr << "kolsky: error: " << word << ": " << message << " (kolsky --help shows the usage)" << std::endl;
+      return false;
+    };
+    for (int i = 2; i < argc; ++i)
+      {
+        const std::string a = argv[i];
+        if (a == "--validate")
+          out.validate_only = true;
+        else if (a == "--jobs")
+          {
+            const std::string v = i + 1 < argc ? argv[++i] : "";
+            if (v.empty() || v.size() > 4 || v.find_first_not_of("0123456789") != std::string::npos || std::stoul(v) == 0)
+              return refuse("--jobs '" + v + "': expected a whole number from 1 to 9999");
+            out.jobs = unsigned(std::stoul(v));
+          }
+        else if (a.rfind("--", 0) == 0)
+          return refuse("unknown option '" + a + "'");
+        else if (out.file.empty())
+          out.file = a;
+        else
+          return refuse("a second " + what + " '" + a + "'; give one");
+      }
+    if (out.file.empty())
+      return refuse("no " + what + " given: kolsky " + word + " " + placeholder + " [--jobs N] [--validate]");
+    return true;
   }
 
   std::string self_executable()

@@ -489,12 +489,6 @@ namespace kolsky::scenes
       }
     }
 
-    int sweep_usage_error(const std::string &message)
-    {
-      std::cerr << "kolsky: error: sweep: " << message << " (kolsky --help shows the usage)" << std::endl;
-      return core::exit_input_error;
-    }
-
     /// Everything after MPI is up: rank 0 validates, every rank runs its
     /// share, rank 0 writes the table.
     int sweep(const std::string &sweep_file, unsigned jobs_option, bool validate_only, MPI_Comm comm)
@@ -608,33 +602,11 @@ namespace kolsky::scenes
 
   int run_sweep(int argc, char **argv)
   {
-    // argv: kolsky sweep SWEEP.prm [--jobs N]
-    std::string file;
-    unsigned jobs = 0;
-    bool validate_only = false;
-    for (int i = 2; i < argc; ++i)
-      {
-        const std::string a = argv[i];
-        if (a == "--validate")
-          validate_only = true;
-        else if (a == "--jobs")
-          {
-            const std::string v = i + 1 < argc ? argv[++i] : "";
-            if (v.empty() || v.size() > 4 || v.find_first_not_of("0123456789") != std::string::npos || std::stoul(v) == 0)
-              return sweep_usage_error("--jobs '" + v + "': expected a whole number from 1 to 9999");
-            jobs = unsigned(std::stoul(v));
-          }
-        else if (a.rfind("--", 0) == 0)
-          return sweep_usage_error("unknown option '" + a + "'");
-        else if (file.empty())
-          file = a;
-        else
-          return sweep_usage_error("a second sweep file '" + a + "'; give one");
-      }
-    if (file.empty())
-      return sweep_usage_error("no sweep file given: kolsky sweep SWEEP.prm [--jobs N] [--validate]");
+    cases::CasesCommandLine line;
+    if (!cases::read_cases_command_line(argc, argv, "sweep", "sweep file", "SWEEP.prm", line))
+      return core::exit_input_error;
     // One thread: the sweep only waits for its cases.
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    return sweep(file, jobs, validate_only, MPI_COMM_WORLD);
+    return sweep(line.file, line.jobs, line.validate_only, MPI_COMM_WORLD);
   }
 } // namespace kolsky::scenes

@@ -79,6 +79,20 @@ namespace kolsky::scenes::cases
   /// polls at full speed, which takes a core from the cases of the others.
   void wait_asleep(MPI_Request &request);
 
+  /// The command line of a command that runs cases: `kolsky WORD FILE.prm
+  /// [--jobs N] [--validate]`.
+  struct CasesCommandLine
+  {
+    std::string file;
+    unsigned jobs = 0; ///< 0: not given
+    bool validate_only = false;
+  };
+  /// Reads argv[2...]; on bad usage prints one line ("kolsky: error: WORD:
+  /// ...") and returns false. `what` names the file in the messages
+  /// ("sweep file"), `placeholder` in the usage ("SWEEP.prm").
+  bool read_cases_command_line(int argc, char **argv, const std::string &word, const std::string &what,
+                               const std::string &placeholder, CasesCommandLine &out);
+
   std::string read_text(const std::filesystem::path &path);
   /// Writes through a .partial file renamed into place, so that a reader
   /// never sees half a file.
