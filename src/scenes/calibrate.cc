@@ -983,11 +983,10 @@ namespace kolsky::scenes
       CalibrationSpec spec;
       Scenes scenes;
       std::vector<double> start;
-      int verdict = core::exit_ok;
       std::unique_ptr<io::FolderLock> lock;
       unsigned jobs = 1;
-      try
-        {
+      int verdict = cases::exit_code_of_set_up(
+        [&] {
           spec = read_calibration_file(file);
           scenes = resolve_scenes(spec);
           for (const auto &p : spec.parameters)
@@ -1019,25 +1018,8 @@ namespace kolsky::scenes
                           << (spec.seeds.empty() ? "" : ", then " + std::to_string(spec.seeds.size()) + " seeds")
                           << std::endl;
             }
-        }
-      catch (const core::InputError &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: error: " << e.what() << std::endl;
-          verdict = core::exit_input_error;
-        }
-      catch (const core::RunAborted &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: calibrate stopped: " << e.what() << std::endl;
-          verdict = core::exit_run_aborted;
-        }
-      catch (const std::exception &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: error: calibrate: " << e.what() << std::endl;
-          verdict = core::exit_internal;
-        }
+        },
+        "calibrate", rank);
       MPI_Request request;
       MPI_Ibcast(&verdict, 1, MPI_INT, 0, comm, &request);
       cases::wait_asleep(request);

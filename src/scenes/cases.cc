@@ -87,6 +87,33 @@ namespace kolsky::scenes::cases
     fs::rename(partial, path);
   }
 
+  int exit_code_of_set_up(const std::function<void()> &set_up, const std::string &word, int rank)
+  {
+    try
+      {
+        set_up();
+        return core::exit_ok;
+      }
+    catch (const core::InputError &e)
+      {
+        if (rank == 0)
+          std::cerr << "kolsky: error: " << e.what() << std::endl;
+        return core::exit_input_error;
+      }
+    catch (const core::RunAborted &e)
+      {
+        if (rank == 0)
+          std::cerr << "kolsky: " << word << " stopped: " << e.what() << std::endl;
+        return core::exit_run_aborted;
+      }
+    catch (const std::exception &e)
+      {
+        if (rank == 0)
+          std::cerr << "kolsky: error: " << word << ": " << e.what() << std::endl;
+        return core::exit_internal;
+      }
+  }
+
   bool read_cases_command_line(int argc, char **argv, const std::string &word, const std::string &what,
                                const std::string &placeholder, CasesCommandLine &out)
   {

@@ -502,10 +502,9 @@ namespace kolsky::scenes
       // Rank 0 reads and validates; the others learn whether to go on.
       SweepSpec spec;
       std::vector<SweepCase> cases;
-      int verdict = core::exit_ok;
       std::unique_ptr<io::FolderLock> lock;
-      try
-        {
+      int verdict = cases::exit_code_of_set_up(
+        [&] {
           spec = read_sweep_file(sweep_file);
           cases = expand_sweep(spec);
           if (rank == 0 && validate_only)
@@ -533,25 +532,8 @@ namespace kolsky::scenes
               const unsigned jobs = jobs_option ? jobs_option : spec.jobs ? spec.jobs : default_jobs(MPI_COMM_SELF);
               validate_cases(spec, cases, exe, jobs, fs::path(spec.folder) / ".validate");
             }
-        }
-      catch (const core::InputError &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: error: " << e.what() << std::endl;
-          verdict = core::exit_input_error;
-        }
-      catch (const core::RunAborted &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: sweep stopped: " << e.what() << std::endl;
-          verdict = core::exit_run_aborted;
-        }
-      catch (const std::exception &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: error: sweep: " << e.what() << std::endl;
-          verdict = core::exit_internal;
-        }
+        },
+        "sweep", rank);
       MPI_Request request;
       MPI_Ibcast(&verdict, 1, MPI_INT, 0, comm, &request);
       wait_asleep(request);

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -92,6 +93,12 @@ namespace kolsky::scenes::cases
   /// ("sweep file"), `placeholder` in the usage ("SWEEP.prm").
   bool read_cases_command_line(int argc, char **argv, const std::string &word, const std::string &what,
                                const std::string &placeholder, CasesCommandLine &out);
+
+  /// Runs `set_up` (the reading and checking before any case runs) and
+  /// returns the exit code it comes to: 0, or for an input error, a stop by
+  /// a signal or any other failure the code and, on rank 0, one line
+  /// ("kolsky: error: ...", "kolsky: WORD stopped: ...").
+  int exit_code_of_set_up(const std::function<void()> &set_up, const std::string &word, int rank);
 
   std::string read_text(const std::filesystem::path &path);
   /// Writes through a .partial file renamed into place, so that a reader
