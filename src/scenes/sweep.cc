@@ -7,7 +7,9 @@
 #include <kolsky/scenes/frame.h>
 #include <kolsky/scenes/cases.h>
 #include <kolsky/scenes/sweep.h>
-#include <kolsky/scenes/sweep_rate_fits.h>
+#if KOLSKY_HAVE_RATE_FITS
+#  include <kolsky/scenes/sweep_rate_fits.h>
+#endif
 
 #include <deal.II/base/mpi.h>
 
@@ -81,6 +83,10 @@ namespace kolsky::scenes
           }
         if (s.subsections.size() == 1 && s.subsections.front() == "Rate fits")
           {
+#if !KOLSKY_HAVE_RATE_FITS
+            throw core::InputError(where(s) + ": this build has no analysis module, which Rate fits take their "
+                                              "laws from; build it (KOLSKY_MODULES) or leave the subsection out");
+#endif
             SweepRateFits &fits = spec.rate_fits;
             fits.requested = true;
             if (s.entry == "Strain rate key")
@@ -460,6 +466,7 @@ namespace kolsky::scenes
           h5.write_text("/input/sweep.prm", read_text(spec.sweep_file));
           h5.write_text("/input/parameter_file", spec.parameter_file);
           h5.write_text("/input/parameters.prm", read_text(spec.parameter_file));
+#if KOLSKY_HAVE_RATE_FITS
           if (spec.rate_fits.requested)
             {
               // the paper's rate study over the finished cases
@@ -476,15 +483,10 @@ namespace kolsky::scenes
               write_rate_study(h5, study);
               write_atomically(fs::path(spec.folder) / "fits.json", rate_study_json(study, spec.rate_fits));
             }
+#endif
           h5.flush();
         }
       }
-    }
-
-    int sweep_usage_error(const std::string &message)
-    {
-      std::cerr << "kolsky: error: sweep: " << message << " (kolsky --help shows the usage)" << std::endl;
-      return core::exit_input_error;
     }
 
     /// Everything after MPI is up: rank 0 validates, every rank runs its
@@ -500,10 +502,9 @@ namespace kolsky::scenes
       // Rank 0 reads and validates; the others learn whether to go on.
       SweepSpec spec;
       std::vector<SweepCase> cases;
-      int verdict = core::exit_ok;
       std::unique_ptr<io::FolderLock> lock;
-      try
-        {
+      int verdict = cases::exit_code_of_set_up(
+        [&] {
           spec = read_sweep_file(sweep_file);
           cases = expand_sweep(spec);
           if (rank == 0 && validate_only)
@@ -531,25 +532,8 @@ namespace kolsky::scenes
               const unsigned jobs = jobs_option ? jobs_option : spec.jobs ? spec.jobs : default_jobs(MPI_COMM_SELF);
               validate_cases(spec, cases, exe, jobs, fs::path(spec.folder) / ".validate");
             }
-        }
-      catch (const core::InputError &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: error: " << e.what() << std::endl;
-          verdict = core::exit_input_error;
-        }
-      catch (const core::RunAborted &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: sweep stopped: " << e.what() << std::endl;
-          verdict = core::exit_run_aborted;
-        }
-      catch (const std::exception &e)
-        {
-          if (rank == 0)
-            std::cerr << "kolsky: error: sweep: " << e.what() << std::endl;
-          verdict = core::exit_internal;
-        }
+        },
+        "sweep", rank);
       MPI_Request request;
       MPI_Ibcast(&verdict, 1, MPI_INT, 0, comm, &request);
       wait_asleep(request);
@@ -600,33 +584,11 @@ namespace kolsky::scenes
 
   int run_sweep(int argc, char **argv)
   {
-    // argv: kolsky sweep SWEEP.prm [--jobs N]
-    std::string file;
-    unsigned jobs = 0;
-    bool validate_only = false;
-    for (int i = 2; i < argc; ++i)
-      {
-        const std::string a = argv[i];
-        if (a == "--validate")
-          validate_only = true;
-        else if (a == "--jobs")
-          {
-            const std::string v = i + 1 < argc ? argv[++i] : "";
-            if (v.empty() || v.size() > 4 || v.find_first_not_of("0123456789") != std::string::npos || std::stoul(v) == 0)
-              return sweep_usage_error("--jobs '" + v + "': expected a whole number from 1 to 9999");
-            jobs = unsigned(std::stoul(v));
-          }
-        else if (a.rfind("--", 0) == 0)
-          return sweep_usage_error("unknown option '" + a + "'");
-        else if (file.empty())
-          file = a;
-        else
-          return sweep_usage_error("a second sweep file '" + a + "'; give one");
-      }
-    if (file.empty())
-      return sweep_usage_error("no sweep file given: kolsky sweep SWEEP.prm [--jobs N] [--validate]");
+    cases::CasesCommandLine line;
+    if (!cases::read_cases_command_line(argc, argv, "sweep", "sweep file", "SWEEP.prm", line))
+      return core::exit_input_error;
     // One thread: the sweep only waits for its cases.
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    return sweep(file, jobs, validate_only, MPI_COMM_WORLD);
+    return sweep(line.file, line.jobs, line.validate_only, MPI_COMM_WORLD);
   }
 } // namespace kolsky::scenes
