@@ -16,6 +16,7 @@
 #include <kolsky/fem/bar_input.h>
 #include <kolsky/fem/striker.h>
 #include <kolsky/grains/specimen_file.h>
+#include <kolsky/scenes/dem_guards.h>
 #include <kolsky/scenes/disc_specimen.h>
 #include <kolsky/scenes/paper.h>
 #include <kolsky/scenes/parameter_blocks.h>
@@ -343,6 +344,9 @@ namespace kolsky::scenes
       // the parts
       grains::DiscSpecimen disc_;
       dem::Model *model_ = nullptr;
+      Domain domain_; // the escape guard's, from the disc as built
+      std::unique_ptr<RunGuard> guard_;
+      RunGuard::State guard_state_; // in the checkpoint
       double thickness_ = 0, diameter_ = 0, flattening_ = 0;
       dem::Vec2 disc_centre_;
       std::unique_ptr<ShpbBar> incident_, transmitted_;
@@ -415,6 +419,8 @@ namespace kolsky::scenes
           disc_ = grains::make_disc_specimen(specimen_context(ctx_), s_.source, s_.recipe, options);
         }
       model_ = disc_.model.get();
+      if (model_)
+        domain_ = escape_domain(*model_, s_.integration.escape_margin);
       thickness_ = with_specimen_ ? model_->thickness() : s_.recipe.thickness();
       diameter_ = with_specimen_ ? disc_.diameter : 0.05;
       disc_centre_ = disc_.centre();
@@ -696,6 +702,7 @@ namespace kolsky::scenes
             }
           phase_ = 2;
           bar_seconds_ += loop.run(with_checkpoints(bars_alone("bars alone (faces released)", t_end_))).wall;
+          RunGuard::report(S, guard_state_, domain_);
         }
       else
         {
@@ -733,6 +740,7 @@ namespace kolsky::scenes
       io.vec(run.sg_time_), io.vec(run.face_time_), io.vec(run.force_in_), io.vec(run.force_out_);
       io.pod(run.crack_counts_), io.pod(run.cracks_seen_);
       io.pod(run.largest_face_travel_);
+      io.pod(run.guard_state_);
     }
 
     void ShpbRun::save_checkpoint() const
@@ -805,7 +813,21 @@ namespace kolsky::scenes
       };
       // The clock of the DEM rows is the run's own member, so that a
       // checkpoint holds it.
+      // Both couplings pass the step to the bars' kicks and drifts at every
+      // step, so the coupled step may follow the stable step down as the
+      // disc's contacts stiffen it; a restarted run continues at the step the
+      // guard had taken.
+      const bool follows = !(s_.integration.time_step > 0);
+      if (follows && guard_state_.changes > 0)
+        dt_coupled_ = guard_state_.smallest;
+      guard_ = std::make_unique<RunGuard>(
+        *model_, s_.integration, domain_, dt_coupled_, guard_state_,
+        RunGuard::StepSource{[this] { return coupled_->stable_time_step(); },
+                             [this] { return coupled_->stable_time_step_limiter(); }, follows, "the coupled step",
+                             "lower Integration/Time step, or set it to 0 (the stable step, followed down as it "
+                             "falls)"});
       phase.samplers = {[this](double t) { check_face_travel(t); },
+                        [this](double t) { (*guard_)(t); },
                         [this](double t) {
                           if (t >= next_dem_sample_)
                             {
@@ -814,7 +836,11 @@ namespace kolsky::scenes
                             }
                         },
                         [this](double) { ctx_.results.flush_if_due(); }};
-      phase.on_abort = [this] { model_->write_cracks(ctx_.results); }; // the cracks so far, beside the flushed series
+      // the cracks so far, beside the flushed series, and the guards' counts
+      phase.on_abort = [this] {
+        model_->write_cracks(ctx_.results);
+        guard_->report(S);
+      };
       return phase;
     }
 
