@@ -170,8 +170,15 @@ namespace kolsky::analysis
       const double end = std::min({record.time.back() - t_front - separation, record.time.back() - t_front - travel_a - travel_b,
                                    setup.specimen_present_until - t_front - travel_a});
       if (end <= 0)
-        throw std::invalid_argument("the record ends before the reflected and transmitted waves are complete: "
-                                    "record longer, or check the gauge distances");
+        {
+          std::ostringstream m;
+          m.precision(4);
+          m << "the record ends " << (record.time.back() - t_front) * 1e6
+            << " us after the incident front at gauge A, but the reflected wave reaches gauge A "
+            << separation * 1e6 << " us and the transmitted wave gauge B " << (travel_a + travel_b) * 1e6
+            << " us after it (gauge distances over c0): a longer record, or check the gauge distances";
+          throw std::invalid_argument(m.str());
+        }
       // Each wave is alone at its gauge, so that its strain's sign gives its
       // modulus in a bimodular bar.
       const double specimen = M_PI * setup.specimen_diameter * setup.specimen_thickness;

@@ -1,6 +1,7 @@
 #include <kolsky/core/csv_table.h>
 #include <kolsky/core/input_error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -277,6 +278,37 @@ namespace kolsky::core
       names += (names.empty() ? "" : ", ") + header[c];
     throw InputError(file + ": no column '" + name_or_number + "': expected a column number from 1 to " +
                      std::to_string(columns.size()) + (names.empty() ? "" : " or one of: " + names));
+  }
+
+  double CsvTable::uniform_interval(std::size_t column, const std::string &file, double tolerance) const
+  {
+    const auto &t = columns.at(column);
+    const std::string name = column < header.size() ? " (" + header[column] + ")" : "";
+    std::vector<double> steps;
+    for (std::size_t i = 1; i < t.size(); ++i)
+      {
+        if (!(t[i] > t[i - 1]))
+          throw InputError(file + ":" + std::to_string(line_of_row[i]) + ": column " + std::to_string(column + 1) +
+                           name + ": time does not increase: expected times in increasing order");
+        steps.push_back(t[i] - t[i - 1]);
+      }
+    if (steps.empty())
+      return 0.0;
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+    const double dt = sorted[sorted.size() / 2];
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      if (std::abs(steps[i] - dt) > tolerance * dt)
+        {
+          std::ostringstream m;
+          m.precision(6);
+          m << file << ":" << line_of_row[i + 1] << ": column " << column + 1 << name << ": the time step changes from "
+            << dt << " to " << steps[i] << " (line " << line_of_row[i] << " to " << line_of_row[i + 1]
+            << "): expected a uniform time column (within " << tolerance * 100
+            << " % of the step); a dropped row or a gap is not resampled: resample the record or cut it there";
+          throw InputError(m.str());
+        }
+    return dt;
   }
 
   CsvTable read_csv_table(const std::string &path, std::size_t minimum_columns)

@@ -88,10 +88,7 @@ namespace kolsky::scenes
             for (const std::string &column : prm.get_list("Specimen gauge columns"))
               specimen_gauges_.push_back(table_.column_index(column, file_));
           const auto &t = table_.columns[time_];
-          for (std::size_t i = 1; i < t.size(); ++i)
-            if (!(t[i] > t[i - 1]))
-              throw core::InputError(file_ + ":" + std::to_string(table_.line_of_row[i]) +
-                                     ": time does not increase: expected times in increasing order");
+          table_.uniform_interval(time_, file_);
           if (t.size() < analysis::minimum_record_samples)
             throw core::InputError(file_ + ": the record holds " + std::to_string(t.size()) +
                                    " samples: the three-wave analysis needs at least " +
@@ -128,9 +125,9 @@ namespace kolsky::scenes
       {
         analysis::GaugeRecord record;
         const auto &t = table_.columns[time_];
-        // Records from oscilloscopes are uniform to their clock; resample
-        // onto the exact uniform grid so that round-off in the time column
-        // does not count as non-uniform sampling.
+        // The time column is uniform within printed round-off (checked when
+        // it was read, so no row is missing): the exact grid of its mean step
+        // keeps the round-off from counting as non-uniform sampling.
         const double dt = (t.back() - t.front()) / double(t.size() - 1);
         const double scale =
           volts_ ? analysis::bridge_voltage_to_strain(1.0, gauge_factor_, excitation_, gain_, arms_) : 1.0;

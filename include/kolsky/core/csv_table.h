@@ -88,6 +88,13 @@ namespace kolsky::core
     /// The column of that header name, or of that 1-based number given as
     /// text; InputError naming the file otherwise.
     std::size_t column_index(const std::string &name_or_number, const std::string &file) const;
+    /// The sample interval of a time column that must be uniform, as a
+    /// recorder's clock makes it: the median step, with every step within
+    /// `tolerance` of it (a fraction; printed round-off of the times stays
+    /// inside it, a dropped row or a gap doubles a step). InputError
+    /// "FILE:LINE: ..." at the first row whose time does not increase or whose
+    /// step departs, never a record stretched onto a uniform axis.
+    double uniform_interval(std::size_t column, const std::string &file, double tolerance = 0.05) const;
   };
 
   /// Reads a numeric table of at least `minimum_columns` columns and one row.

@@ -128,3 +128,25 @@ TEST(CsvTable, NumericColumnsAndLookup)
   const std::string m = error_of([&] { t.column_index("B", "f.csv"); });
   EXPECT_TRUE(has(m, "f.csv: no column 'B': expected a column number from 1 to 2 or one of: time_us, A")) << m;
 }
+
+TEST(CsvTable, UniformTimeColumn)
+{
+  CsvTable t;
+  t.header = {"time"};
+  t.columns = {{0.0, 0.2, 0.4, 0.6000001, 0.8, 1.0}};
+  t.line_of_row = {2, 3, 4, 5, 6, 7};
+  // Printed round-off stays inside the tolerance: the median step.
+  EXPECT_DOUBLE_EQ(t.uniform_interval(0, "r.csv"), 0.2);
+  // A dropped row (1.0 missing): the step doubles at line 7.
+  t.columns = {{0.0, 0.2, 0.4, 0.6, 0.8, 1.2}};
+  std::string m = error_of([&] { t.uniform_interval(0, "r.csv"); });
+  EXPECT_TRUE(one_line(m) && has(m, "r.csv:7: column 1 (time): the time step changes from 0.2 to 0.4 (line 6 to 7)"))
+    << m;
+  // A gap at the start is found as well: the median is the record's step.
+  t.columns = {{0.0, 0.6, 0.8, 1.0, 1.2, 1.4}};
+  m = error_of([&] { t.uniform_interval(0, "r.csv"); });
+  EXPECT_TRUE(has(m, "r.csv:3: column 1 (time): the time step changes from 0.2 to 0.6")) << m;
+  t.columns = {{0.0, 0.2, 0.2, 0.4, 0.6, 0.8}};
+  m = error_of([&] { t.uniform_interval(0, "r.csv"); });
+  EXPECT_TRUE(has(m, "r.csv:4: column 1 (time): time does not increase")) << m;
+}
