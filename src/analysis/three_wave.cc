@@ -118,44 +118,217 @@ namespace kolsky::analysis
       return dt;
     }
 
+    double median(std::vector<double> v)
+    {
+      if (v.empty())
+        return 0.0;
+      const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+      std::nth_element(v.begin(), mid, v.end());
+      return *mid;
+    }
+
+    struct Noise
+    {
+      double baseline = 0, sigma = 0;
+    };
+
+    /// The baseline and noise of the first `count` samples: the deviation
+    /// 1.4826 MAD (a normal noise's standard deviation, which spikes do not
+    /// move), the baseline the mean of the samples within five of those
+    /// deviations of the median.
+    Noise pretrigger_noise(const std::vector<double> &x, std::size_t count)
+    {
+      const std::vector<double> pre(x.begin(), x.begin() + std::ptrdiff_t(count));
+      const double m = median(pre);
+      std::vector<double> spread;
+      for (const double v : pre)
+        spread.push_back(std::abs(v - m));
+      Noise n;
+      n.sigma = 1.4826 * median(spread);
+      double sum = 0;
+      std::size_t kept = 0;
+      for (const double v : pre)
+        if (std::abs(v - m) <= 5 * n.sigma)
+          sum += v, ++kept;
+      n.baseline = kept ? sum / double(kept) : m;
+      return n;
+    }
+
+    /// The record's median as baseline and 1.4826 MAD / sqrt 2 of the
+    /// sample-to-sample differences as noise deviation: a smooth pulse barely
+    /// moves either, however much of the record it fills, and no pre-trigger
+    /// is needed.
+    Noise robust_noise(const std::vector<double> &x)
+    {
+      std::vector<double> d;
+      for (std::size_t i = 1; i < x.size(); ++i)
+        d.push_back(x[i] - x[i - 1]);
+      const double m = median(d);
+      for (double &v : d)
+        v = std::abs(v - m);
+      return {median(x), 1.4826 * median(d) / std::sqrt(2.0)};
+    }
+
+    /// The first sample in [from, to) from which |x - baseline| stays above
+    /// level for `hold` samples; to when there is none.
+    std::size_t first_held_crossing(const std::vector<double> &x, double baseline, double level, std::size_t hold,
+                                    std::size_t from, std::size_t to)
+    {
+      std::size_t run = 0;
+      for (std::size_t i = from; i < to; ++i)
+        {
+          run = std::abs(x[i] - baseline) > level ? run + 1 : 0;
+          if (run >= hold)
+            return i + 1 - hold;
+        }
+      return to;
+    }
+
+    /// The largest level |x - baseline| holds for `hold` samples in a row in
+    /// [from, to): a spike shorter than that does not count.
+    double held_peak(const std::vector<double> &x, double baseline, std::size_t hold, std::size_t from,
+                     std::size_t to)
+    {
+      double best = 0;
+      for (std::size_t i = from; i + hold <= to; ++i)
+        {
+          double low = INFINITY;
+          for (std::size_t j = i; j < i + hold; ++j)
+            low = std::min(low, std::abs(x[j] - baseline));
+          best = std::max(best, low);
+        }
+      return best;
+    }
+
+    /// The foot of a front: from the held crossing, back to the last sample
+    /// within two noise deviations of the baseline (the pulse's toe rises
+    /// from there).
+    std::size_t foot_of(const std::vector<double> &x, const Noise &noise, std::size_t crossing, double peak)
+    {
+      std::size_t i = crossing;
+      while (i > 0 && std::abs(x[i - 1] - noise.baseline) > 2 * noise.sigma + 1e-9 * peak)
+        --i;
+      return i > 0 ? i - 1 : 0;
+    }
+
+    /// The first sample after `from` from which |x - baseline| stays within
+    /// level for `hold` samples (the pulse is over); `to` when it never does.
+    std::size_t end_of_pulse(const std::vector<double> &x, double baseline, double level, std::size_t hold,
+                             std::size_t from, std::size_t to)
+    {
+      std::size_t run = 0;
+      for (std::size_t i = from; i < to; ++i)
+        {
+          run = std::abs(x[i] - baseline) <= level ? run + 1 : 0;
+          if (run >= hold)
+            return i + 1 - hold;
+        }
+      return to;
+    }
+
     struct IncidentFront
     {
       double time = 0;    ///< the foot of the front at gauge A [s]
-      double peak = 0;    ///< |incident strain| at its peak
+      double peak = 0;    ///< |incident strain| at its peak, baseline removed
+      double baseline = 0;
     };
 
-    /// The incident front: the first sample above the threshold. Before the
-    /// front can have come back from the specimen only the incident wave is
-    /// at gauge A, so its peak is sought there.
-    IncidentFront find_incident_front(const GaugeRecord &record, const ThreeWaveSetup &setup, double travel_a)
+    /// The fronts of both channels. Noise spikes and a pre-trigger of any
+    /// length do not move them: the pulse is first located as the first
+    /// crossing, held for front_hold samples, of a tenth of the record's
+    /// largest held level; the samples before its foot are the pre-trigger
+    /// that gives baseline and noise; the front is then the first held
+    /// crossing of the start fraction of the incident peak (or of
+    /// noise_multiple deviations), stepped back to the foot. Before the front
+    /// can have come back from the specimen only the incident wave is at
+    /// gauge A, so its peak is sought there.
+    IncidentFront detect_fronts(const GaugeRecord &record, const ThreeWaveSetup &setup, double travel_a,
+                                double travel_b, double dt, ThreeWaveResult &r)
     {
-      const std::size_t n = record.time.size();
-      const double t0 = record.time.front();
-      double peak_in = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        if (record.time[i] - t0 < 2 * travel_a)
-          peak_in = std::max(peak_in, std::abs(record.incident[i]));
-      const std::size_t quiet = std::max<std::size_t>(2, n / 50);
-      double mean = 0, var = 0;
-      for (std::size_t i = 0; i < quiet; ++i)
-        mean += record.incident[i] / double(quiet);
-      for (std::size_t i = 0; i < quiet; ++i)
-        var += (record.incident[i] - mean) * (record.incident[i] - mean) / double(quiet);
-      const double threshold = std::max(setup.start_fraction * peak_in, 5 * std::sqrt(var));
-      std::size_t front = n;
-      for (std::size_t i = 0; i < n; ++i)
-        if (std::abs(record.incident[i]) > threshold)
+      const auto &x = record.incident;
+      const std::size_t n = x.size();
+      const std::size_t hold = std::max<std::size_t>(1, std::min<std::size_t>(setup.front_hold, n / 4));
+      const double k = setup.noise_multiple;
+      const Noise rough = robust_noise(x);
+      const double record_peak = held_peak(x, rough.baseline, hold, 0, n);
+      if (!(record_peak > k * rough.sigma) || record_peak == 0)
+        throw std::invalid_argument("no incident pulse found at gauge A: the record is flat, or its largest level "
+                                    "is within " + std::to_string(int(k)) + " noise deviations");
+      const std::size_t coarse =
+        first_held_crossing(x, rough.baseline, std::max(0.1 * record_peak, k * rough.sigma), hold, 0, n);
+      std::size_t rough_foot = coarse;
+      while (rough_foot > 0 && std::abs(x[rough_foot - 1] - rough.baseline) > 0.02 * record_peak + 2 * rough.sigma)
+        --rough_foot;
+      // Leave out the toe below the rough foot: as many samples again as the
+      // rise from there to the coarse crossing.
+      const std::size_t guard = std::max(hold, coarse - rough_foot);
+      const std::size_t pre = rough_foot > guard ? rough_foot - guard : 0;
+      Noise noise_a, noise_b;
+      std::ostringstream method;
+      if (pre >= minimum_pretrigger_samples)
+        {
+          noise_a = pretrigger_noise(x, pre);
+          noise_b = pretrigger_noise(record.transmitted, pre);
+          method << "baseline and noise from the pre-trigger (" << pre << " samples)";
+        }
+      else
+        {
+          noise_a = rough;
+          noise_b = robust_noise(record.transmitted);
+          method << "baseline and noise from the whole record (median, MAD of differences): the pre-trigger holds "
+                 << pre << " samples";
+        }
+      const std::size_t window = std::min(n, rough_foot + std::size_t(std::ceil(2 * travel_a / dt)));
+      double peak_in = 0, signed_peak = 0;
+      for (std::size_t i = rough_foot; i < window; ++i)
+        if (std::abs(x[i] - noise_a.baseline) > peak_in)
+          peak_in = std::abs(x[i] - noise_a.baseline), signed_peak = x[i] - noise_a.baseline;
+      if (signed_peak > 0)
+        throw std::invalid_argument("the incident pulse at gauge A is tensile (peak strain " +
+                                    std::to_string(signed_peak) +
+                                    ", tension positive): a compressive pulse is expected; check the incident "
+                                    "channel's polarity");
+      const double threshold = std::max(setup.start_fraction * peak_in, k * noise_a.sigma);
+      const std::size_t crossing = first_held_crossing(x, noise_a.baseline, threshold, hold, 0, n);
+      if (crossing == n)
+        throw std::invalid_argument("no incident pulse found at gauge A: the record is flat");
+      const std::size_t foot = foot_of(x, noise_a, crossing, peak_in);
+      method << "; front: first crossing of max(" << setup.start_fraction << " x peak, " << k
+             << " noise deviations) held for " << hold << " samples, stepped back to the last sample within 2 "
+             << "deviations of the baseline";
+
+      const std::size_t separation = std::min(n, foot + std::size_t(std::ceil(2 * travel_a / dt)));
+      std::size_t at_peak = foot;
+      for (std::size_t i = foot; i < separation; ++i)
+        if (std::abs(x[i] - noise_a.baseline) >= peak_in)
           {
-            front = i;
+            at_peak = i;
             break;
           }
-      if (front == n || peak_in == 0)
-        throw std::invalid_argument("no incident pulse found at gauge A: the record is flat");
-      // Step back to the foot of the front: the last sample at or below the
-      // noise level before the crossing.
-      while (front > 0 && std::abs(record.incident[front - 1] - mean) > 5 * std::sqrt(var) + 1e-9 * peak_in)
-        --front;
-      return {record.time[front > 0 ? front - 1 : 0], peak_in};
+      const std::size_t pulse_end = end_of_pulse(x, noise_a.baseline, threshold, hold, at_peak, separation);
+
+      const auto &y = record.transmitted;
+      const std::size_t arrival = std::min(n, foot + std::size_t(std::floor((travel_a + travel_b) / dt)));
+      const double peak_tr = held_peak(y, noise_b.baseline, hold, arrival, n);
+      const double threshold_b = std::max(setup.start_fraction * peak_tr, k * noise_b.sigma);
+      const std::size_t crossing_b = peak_tr > k * noise_b.sigma
+                                       ? first_held_crossing(y, noise_b.baseline, threshold_b, hold, pre, n)
+                                       : n;
+      if (crossing_b < n && y[crossing_b] - noise_b.baseline > 0)
+        throw std::invalid_argument("the transmitted pulse at gauge B is tensile (tension positive): a compressive "
+                                    "pulse is expected; check the transmitted channel's polarity");
+
+      r.front_method = method.str();
+      r.pretrigger_samples = pre >= minimum_pretrigger_samples ? pre : 0;
+      r.incident_baseline = noise_a.baseline;
+      r.transmitted_baseline = noise_b.baseline;
+      r.incident_noise = noise_a.sigma;
+      r.transmitted_noise = noise_b.sigma;
+      r.front_threshold = threshold;
+      r.incident_peak = peak_in;
+      r.incident_duration = record.time[std::min(pulse_end, n - 1)] - record.time[foot];
+      r.gauge_b_front_time = crossing_b < n ? record.time[foot_of(y, noise_b, crossing_b, peak_tr)] : std::nan("");
+      return {record.time[foot], peak_in, noise_a.baseline};
     }
 
     /// The three waves shifted to the specimen's faces, the faces' forces,
@@ -200,11 +373,37 @@ namespace kolsky::analysis
           r.eta.push_back(sum != 0 ? 2 * (p1 - p2) / sum : std::nan(""));
           r.xi.push_back(r.eta.back() / 4);
         }
-      r.waves_overlap = std::abs(sample(record.incident, t0, dt, t_front + separation - dt)) > 0.02 * front.peak;
+      r.waves_overlap =
+        std::abs(sample(record.incident, t0, dt, t_front + separation - dt) - front.baseline) > 0.02 * front.peak;
       if (r.waves_overlap)
         r.warning = "the incident wave has not ended when its reflection reaches gauge A: the waves overlap, so the "
                     "reflected wave, P1 and the stress made from them are wrong by the overlap; use a longer bar or "
                     "a shorter pulse";
+    }
+
+    /// Cuts the faces' series where the last of the three waves is back
+    /// within its channel's threshold for front_hold samples: the pulse is
+    /// over and what follows is the bars' next reflections.
+    void end_with_the_pulse(const ThreeWaveSetup &setup, ThreeWaveResult &r)
+    {
+      const std::size_t n = r.time.size();
+      const std::size_t hold = std::max<std::size_t>(1, std::min<std::size_t>(setup.front_hold, n / 4));
+      const double threshold_b =
+        std::max(setup.start_fraction * r.incident_peak, setup.noise_multiple * r.transmitted_noise);
+      auto end_of = [&](const std::vector<double> &w, double level) {
+        std::size_t at_peak = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          if (std::abs(w[i]) > std::abs(w[at_peak]))
+            at_peak = i;
+        return end_of_pulse(w, 0.0, level, hold, at_peak, n);
+      };
+      const std::size_t last = std::max({end_of(r.incident, r.front_threshold), end_of(r.reflected, r.front_threshold),
+                                         end_of(r.transmitted, threshold_b)}) + hold;
+      if (last >= n)
+        return;
+      for (auto *v : {&r.time, &r.incident, &r.reflected, &r.transmitted, &r.force_incident_face,
+                      &r.force_transmitted_face, &r.tensile_stress, &r.eta, &r.xi})
+        v->resize(last);
     }
 
     /// The peak stress, its time and the loading rates; returns the peak's
@@ -258,16 +457,28 @@ namespace kolsky::analysis
     }
   } // namespace
 
-  ThreeWaveResult analyse_three_waves(const GaugeRecord &record, const ThreeWaveSetup &setup)
+  ThreeWaveResult analyse_three_waves(const GaugeRecord &input, const ThreeWaveSetup &setup)
   {
-    const double dt = uniform_interval(record);
+    const double dt = uniform_interval(input);
     const double travel_a = setup.gauge_a_to_specimen / setup.incident_bar.wave_speed();
-    const IncidentFront front = find_incident_front(record, setup, travel_a);
+    const double travel_b = setup.gauge_b_to_specimen / setup.transmitted_bar.wave_speed();
     ThreeWaveResult r;
+    IncidentFront front = detect_fronts(input, setup, travel_a, travel_b, dt, r);
+    GaugeRecord record = input;
+    if (setup.remove_baseline)
+      {
+        for (double &v : record.incident)
+          v -= r.incident_baseline;
+        for (double &v : record.transmitted)
+          v -= r.transmitted_baseline;
+        front.baseline = 0;
+      }
     r.gauge_a_front_time = front.time;
     r.incident_impedance = setup.incident_bar.impedance();
     r.transmitted_impedance = setup.transmitted_bar.impedance();
     shift_waves_to_the_faces(record, setup, dt, front, r);
+    if (setup.end_with_pulse)
+      end_with_the_pulse(setup, r);
     const std::size_t ip = measure_peak_and_rates(setup, r);
     find_equilibrium_windows(setup, ip, r);
     if (setup.incident_bar.bimodular())

@@ -11,9 +11,14 @@ namespace kolsky::analysis
   {
     auto section = prm.subsection("Three-wave analysis");
     prm.declare("Start fraction", "0.005", Double(1e-9, 0.5),
-                "The incident front at gauge A is where |strain| first exceeds this fraction of the incident "
-                "peak (or five standard deviations of the pre-trigger noise, if larger), stepped back to the "
-                "last quiet sample.");
+                "The incident front at gauge A is where |strain - baseline| first exceeds this fraction of the "
+                "incident peak (or Noise multiple deviations of the pre-trigger noise, if larger) for Front hold "
+                "samples in a row, stepped back to the last sample within two deviations of the baseline.");
+    prm.declare("Noise multiple", "5", Double(1, 100),
+                "Deviations of the pre-trigger noise (of the whole record's, robustly, when the pre-trigger holds "
+                "fewer than 16 samples) that a front must exceed.");
+    prm.declare("Front hold", "5", dealii::Patterns::Integer(1, 1000),
+                "Samples in a row that a front must stay above its threshold: a noise spike is shorter.");
     prm.declare("Equilibrium tolerance", "0.05", Double(1e-6, 1),
                 "Limit on |eta| = |2 (P1 - P2) / (P1 + P2)| and on |xi| = |eta| / 4 for the equilibrium "
                 "windows (the paper uses 5 %).");
@@ -23,6 +28,8 @@ namespace kolsky::analysis
   {
     auto section = prm.subsection("Three-wave analysis");
     setup.start_fraction = prm.get_double("Start fraction");
+    setup.noise_multiple = prm.get_double("Noise multiple");
+    setup.front_hold = unsigned(prm.get_integer("Front hold"));
     setup.equilibrium_tolerance = prm.get_double("Equilibrium tolerance");
   }
 
@@ -122,6 +129,16 @@ namespace kolsky::analysis
     summary.set("three_wave.longest_equilibrium_window_s", std::vector<double>{r.eta_longest_start, r.eta_longest_end});
     summary.set("three_wave.longest_equilibrium_window_xi_s", std::vector<double>{r.xi_longest_start, r.xi_longest_end});
     summary.set("three_wave.incident_front_at_gauge_A_s", r.gauge_a_front_time);
+    summary.set("three_wave.transmitted_front_at_gauge_B_s", r.gauge_b_front_time);
+    summary.set("three_wave.front_method", r.front_method);
+    summary.set("three_wave.pretrigger_samples", r.pretrigger_samples);
+    summary.set("three_wave.incident_baseline", r.incident_baseline);
+    summary.set("three_wave.transmitted_baseline", r.transmitted_baseline);
+    summary.set("three_wave.incident_noise", r.incident_noise);
+    summary.set("three_wave.transmitted_noise", r.transmitted_noise);
+    summary.set("three_wave.front_threshold", r.front_threshold);
+    summary.set("three_wave.incident_duration_s", r.incident_duration);
+    summary.set("three_wave.analysed_until_s", r.time.empty() ? 0.0 : r.time.back());
     summary.set("three_wave.one_wave_peak_stress_Pa", r.one_wave_strength);
     summary.set("three_wave.one_wave_time_of_peak_s", r.one_wave_time_of_peak);
     // How much of the incident pulse comes back and goes on: energy ratios

@@ -43,10 +43,20 @@ namespace kolsky::analysis
     double specimen_diameter = 0.05;    // m
     double specimen_thickness = 0.015;  // m (out-of-plane thickness t)
     double static_modulus = 42.3e9;     // Pa, E_s for the strain rate
-    /// The incident front is where |strain| first exceeds this fraction of the
-    /// incident peak, or five noise deviations of the pre-trigger record,
-    /// whichever is larger.
+    /// The incident front is where |strain - baseline| first exceeds this
+    /// fraction of the incident peak, or noise_multiple deviations of the
+    /// pre-trigger noise, whichever is larger, for front_hold samples in a
+    /// row (a spike is shorter), stepped back to the pulse's foot.
     double start_fraction = 0.005;
+    double noise_multiple = 5;
+    unsigned front_hold = 5;
+    /// Subtract each channel's pre-trigger mean (a bridge's offset) before
+    /// the analysis.
+    bool remove_baseline = false;
+    /// End the analysed window when the last of the three waves has returned
+    /// to its baseline, so that statistics do not run into the reflections
+    /// that follow the pulse (false: until the record or the specimen ends).
+    bool end_with_pulse = false;
     double equilibrium_tolerance = 0.05; // |eta| and |xi| limits of the windows
     /// Record time until which the specimen sits between the bars, s (in a
     /// simulation, the end of the specimen phase; infinite for a lab record).
@@ -69,6 +79,23 @@ namespace kolsky::analysis
     std::vector<double> xi;                     // (1/2)(s1-s2)/(s1+s2) = eta/4
 
     double gauge_a_front_time = 0;   // s, incident front at gauge A (record time)
+    /// How the fronts were found (FrontDetection of three_wave.cc): the
+    /// baselines and noise deviations of the two channels, from the
+    /// pre-trigger (the samples before the incident pulse's foot) or, when
+    /// there are fewer than minimum_pretrigger_samples of it, robustly from
+    /// the whole record (median, and the MAD of the sample-to-sample
+    /// differences over sqrt 2).
+    std::string front_method;
+    std::size_t pretrigger_samples = 0;
+    double incident_baseline = 0, transmitted_baseline = 0; // strain, subtracted when remove_baseline
+    double incident_noise = 0, transmitted_noise = 0;       // strain, one standard deviation
+    double front_threshold = 0;                             // strain above the baseline
+    double incident_peak = 0;        // |strain| of the incident pulse at gauge A, baseline removed
+    double incident_duration = 0;    // s, from the foot until it is back within the threshold
+    /// s, record time at gauge B where the transmitted wave first holds above
+    /// its own threshold (NaN when it never does): later than the incident
+    /// front plus (L_A + L_B) / c0 by the specimen's transit.
+    double gauge_b_front_time = 0;
     double incident_impedance = 0, transmitted_impedance = 0; // rho c A of the bars, kg/s
     double dynamic_tensile_strength = 0; // Pa, peak of sigma
     double time_of_peak = 0;         // s
@@ -106,6 +133,9 @@ namespace kolsky::analysis
 
   /// The fewest samples a record may hold.
   constexpr std::size_t minimum_record_samples = 8;
+  /// The fewest pre-trigger samples whose mean and deviation are taken as the
+  /// baseline and noise; a shorter pre-trigger gives the robust estimates.
+  constexpr std::size_t minimum_pretrigger_samples = 16;
 
   /// Throws std::invalid_argument with a sentence when the record cannot be
   /// analysed (sizes differ, non-uniform sampling, no pulse found).

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 using namespace kolsky::analysis;
@@ -28,6 +29,9 @@ namespace
     double delay = 10e-6;
     double unbalance = 0.0; // extra reflected strain breaking equilibrium
     double reflected_scale = 1.0; // a tensile reflected strain for its stress: E / E_tension of a bimodular bar
+    double duration = 900e-6;     // record length
+    double noise = 0;             // standard deviation of white noise on both channels
+    double offset_a = 0, offset_b = 0; // bridge offsets of the channels
 
     double transmitted_at_face(double tau) const { return transmission * amplitude * pulse(tau - delay, T); }
     double incident_at_face(double tau) const { return amplitude * pulse(tau, T); }
@@ -42,13 +46,17 @@ namespace
       const double c = setup.incident_bar.wave_speed();
       const double ta = setup.gauge_a_to_specimen / c, tb = setup.gauge_b_to_specimen / c;
       const double dt = 0.1e-6;
-      for (double t = 0; t < 900e-6; t += dt)
+      std::mt19937 random(23);
+      std::normal_distribution<double> gauss(0.0, 1.0);
+      for (std::size_t k = 0; double(k) * dt < duration; ++k)
         {
+          const double t = double(k) * dt;
           record.time.push_back(t);
           const double reflected = reflected_at_face(t - t_start - 2 * ta);
           record.incident.push_back(incident_at_face(t - t_start) +
-                                    (reflected > 0 ? reflected_scale : 1.0) * reflected);
-          record.transmitted.push_back(transmitted_at_face(t - t_start - ta - tb));
+                                    (reflected > 0 ? reflected_scale : 1.0) * reflected + offset_a +
+                                    noise * gauss(random));
+          record.transmitted.push_back(transmitted_at_face(t - t_start - ta - tb) + offset_b + noise * gauss(random));
         }
     }
   };
@@ -225,4 +233,81 @@ TEST(ThreeWave, ThePeakWindowIsNullWhenTheFacesDisagreeOnlyAroundThePeak)
   // Outside the disturbed stretch, and long.
   EXPECT_TRUE(r.eta_longest_end < peak_tau - 10e-6 || r.eta_longest_start > peak_tau + 10e-6);
   EXPECT_GT(r.eta_longest_end - r.eta_longest_start, 20e-6);
+}
+
+TEST(ThreeWave, FindsTheFrontAfterALongNoisyPreTrigger)
+{
+  // A 1 ms pre-trigger (more than the 2 L_A / c0 = 289 us within which the
+  // pulse used to be sought), white noise of 0.25 % of the incident peak, a
+  // bridge offset on each channel and spikes of twice the pulse in the
+  // pre-trigger, each one sample long.
+  Synthetic s;
+  s.t_start = 1000e-6;
+  s.duration = 1900e-6;
+  s.noise = 1e-6;
+  s.offset_a = 30e-6;
+  s.offset_b = -12e-6;
+  s.setup.remove_baseline = true;
+  s.setup.end_with_pulse = true;
+  s.build();
+  for (std::size_t k : {1000u, 4000u, 7777u})
+    s.record.incident[k] += (k % 2 ? 1 : -1) * 800e-6;
+  const auto r = analyse_three_waves(s.record, s.setup);
+  // The foot: the sin^2 toe reaches the two-deviation stop (0.5 % of the
+  // peak) 2.7 us after the pulse starts; noise moves the stop by a few samples.
+  EXPECT_NEAR(r.gauge_a_front_time, s.t_start, 4e-6);
+  EXPECT_NEAR(r.incident_baseline, s.offset_a, 0.1e-6);
+  EXPECT_NEAR(r.transmitted_baseline, s.offset_b, 0.1e-6);
+  EXPECT_NEAR(r.incident_noise, s.noise, 0.05e-6);
+  EXPECT_GT(r.pretrigger_samples, 9000u);
+  EXPECT_NE(r.front_method.find("pre-trigger"), std::string::npos) << r.front_method;
+  // Until the pulse is back within the threshold, five deviations (1.25 %
+  // of the peak), which the sin^2 tail crosses 4.3 us before it ends.
+  EXPECT_NEAR(r.incident_duration, s.T - 4.3e-6 - 2.7e-6, 3e-6);
+  // The transmitted front: after (L_A + L_B) / c0 and the specimen's 10 us.
+  // Its peak is 120 noise deviations, so that two of them (its foot) are
+  // 1.7 % of it, which sin^2 reaches 5 us after it starts.
+  const double c = s.setup.incident_bar.wave_speed();
+  EXPECT_NEAR(r.gauge_b_front_time, s.t_start + (0.75 + 0.375) / c + s.delay + 5e-6, 3e-6);
+  // The peak force of both faces is E A 0.3 400e-6; the noise of
+  // P = (P1 + P2) / 2 is sqrt(3)/2 1e-6 E A, 0.7 % of it, and the largest of
+  // the ~100 samples near the peak lies up to 3 deviations above: 3 %.
+  const double ea = s.setup.incident_bar.youngs_modulus * s.setup.incident_bar.area;
+  const double specimen = M_PI * 0.05 * 0.015;
+  const double sigma_peak = 2 * ea * s.transmission * -s.amplitude / specimen;
+  EXPECT_NEAR(r.dynamic_tensile_strength, sigma_peak, 0.03 * sigma_peak);
+  // The top of sin^2 falls by two noise deviations (1.4 %) within
+  // (T / pi) sqrt(0.014) = 4.5 us of the peak: the largest sample lies there.
+  EXPECT_NEAR(r.time_of_peak + (r.gauge_a_front_time - s.t_start), s.delay + s.T / 2, 6e-6);
+  // The window ends with the transmitted pulse, delay + T = 130 us after the
+  // front less the 8 us its tail spends below five deviations (4 % of its
+  // peak), not at the record's end 600 us later.
+  EXPECT_GT(r.time.back(), 118e-6);
+  EXPECT_LT(r.time.back(), 140e-6);
+  EXPECT_TRUE(r.warning.empty()) << r.warning;
+}
+
+TEST(ThreeWave, RefusesAChannelOfTheWrongPolarity)
+{
+  Synthetic s;
+  s.build();
+  GaugeRecord a = s.record, b = s.record;
+  for (double &v : a.incident)
+    v = -v;
+  for (double &v : b.transmitted)
+    v = -v;
+  for (const GaugeRecord *record : {&a, &b})
+    {
+      try
+        {
+          analyse_three_waves(*record, s.setup);
+          ADD_FAILURE() << "a tensile pulse was analysed";
+        }
+      catch (const std::invalid_argument &e)
+        {
+          EXPECT_NE(std::string(e.what()).find(record == &a ? "gauge A is tensile" : "gauge B is tensile"),
+                    std::string::npos)
+            << e.what();
+        }
+    }
 }
