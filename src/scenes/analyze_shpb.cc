@@ -1,3 +1,4 @@
+#include <kolsky/analysis/lab_record.h>
 #include <kolsky/analysis/three_wave_io.h>
 #include <kolsky/core/csv_table.h>
 #include <kolsky/core/input_error.h>
@@ -15,6 +16,88 @@ namespace kolsky::scenes
     using dealii::Patterns::Integer;
     using dealii::Patterns::Selection;
 
+    /// The calibration of one recorder channel, declared once for each of
+    /// the subsections "Incident channel", "Transmitted channel" and
+    /// "Specimen gauge channel".
+    void declare_channel(core::ParameterSet &prm)
+    {
+      prm.declare("Signal units", "strain", Selection("strain|volts"),
+                  "strain: engineering strain. volts: bridge output, turned into strain with the entries below.");
+      prm.declare("Gauge factor", "2.0", Double(0), "Strain-gauge factor GF.");
+      prm.declare("Bridge excitation", "10", Double(0), "Bridge excitation voltage V_ex, V.");
+      prm.declare("Amplifier gain", "1", Double(0), "Amplifier gain G between bridge and recorder.");
+      prm.declare("Bridge arms", "quarter", Selection("quarter|half|full"),
+                  "Active axial gauges N in the Wheatstone bridge: quarter 1, half 2, full 4; "
+                  "eps = 4 V / (N GF V_ex G).");
+      prm.declare("Compression sign", "negative", Selection("negative|positive"),
+                  "Sign of a compressive wave in this channel's record (its polarity); 'positive' flips it.");
+    }
+
+    analysis::ChannelCalibration parse_channel(const core::ParameterSet &prm)
+    {
+      analysis::ChannelCalibration c;
+      c.volts = prm.get("Signal units") == "volts";
+      c.gauge_factor = prm.get_positive("Gauge factor");
+      c.excitation_volts = prm.get_positive("Bridge excitation");
+      c.gain = prm.get_positive("Amplifier gain");
+      const std::string arms = prm.get("Bridge arms");
+      c.active_arms = arms == "quarter" ? 1 : arms == "half" ? 2 : 4;
+      c.compression_sign = prm.get("Compression sign") == "positive" ? 1.0 : -1.0;
+      return c;
+    }
+
+    /// The properties of one bar, declared once for "Incident bar" and
+    /// "Transmitted bar". The gauge distance has no default: the paper's
+    /// bars are not anyone else's.
+    void declare_bar(core::ParameterSet &prm, const std::string &gauge)
+    {
+      prm.declare("Young's modulus", "210e9", Double(0), "E of the bar, Pa.");
+      prm.declare("Density", "7800", Double(0), "Density of the bar, kg/m^3 (unused when Wave speed is set).");
+      prm.declare("Wave speed", "0", Double(0),
+                  "Measured bar wave speed c0, m/s (from a pulse's round trip); 0: c0 = sqrt(E / density). When "
+                  "set, the density is E / c0^2, so that the impedance is E A / c0.");
+      prm.declare("Diameter", "0.05", Double(0), "Bar diameter, m.");
+      prm.declare("Area", "0", Double(0),
+                  "Bar cross-section area, m^2; 0: from the diameter and the cross section.");
+      prm.declare("Cross section", "round", Selection("round|strip"),
+                  "round: A = pi d^2/4 (a lab bar); strip: A = d t with t the specimen thickness (a 2D model).");
+      prm.declare("Gauge distance", "", Anything(),
+                  "Distance from " + gauge + ", m. Required: measure it on the bar.");
+    }
+
+    struct BarInput
+    {
+      analysis::BarProperties bar;
+      double gauge_distance = 0;
+    };
+
+    BarInput parse_bar(const core::ParameterSet &prm, double specimen_thickness)
+    {
+      BarInput b;
+      b.bar.youngs_modulus = prm.get_positive("Young's modulus");
+      const double c0 = prm.get_double("Wave speed");
+      b.bar.density = c0 > 0 ? b.bar.youngs_modulus / (c0 * c0) : prm.get_positive("Density");
+      const double d = prm.get_positive("Diameter");
+      const double area = prm.get_double("Area");
+      b.bar.area = area > 0 ? area : prm.get("Cross section") == "round" ? M_PI * d * d / 4 : d * specimen_thickness;
+      const std::string distance = prm.get("Gauge distance");
+      double value = 0;
+      std::size_t used = 0;
+      try
+        {
+          value = std::stod(distance, &used);
+        }
+      catch (const std::exception &)
+        {
+          used = 0;
+        }
+      prm.require(!distance.empty() && used == distance.size() && value > 0 && std::isfinite(value),
+                  "Gauge distance", "expected the distance from the gauge to the specimen face in m, measured on this bar "
+                                    "(it has no default)");
+      b.gauge_distance = value;
+      return b;
+    }
+
     class AnalyzeShpbScene : public Scene
     {
     public:
@@ -23,36 +106,40 @@ namespace kolsky::scenes
         {
           auto record = prm.subsection("Record");
           prm.declare("File", "", Anything(),
-                      "CSV file of the gauge record: a time column and the strains (or bridge voltages) of gauge A "
-                      "on the incident bar and gauge B on the transmitted bar. Relative to this file's folder.");
+                      "CSV file of the gauge record: a time column and the signals of the gauges on the incident "
+                      "bar (incident + reflected waves) and on the transmitted bar. Relative to this file's folder.");
           prm.declare("Time column", "1", Anything(), "Column of the time: a 1-based number or a header name.");
-          prm.declare("Incident column", "2", Anything(), "Column of gauge A (incident + reflected waves).");
-          prm.declare("Transmitted column", "3", Anything(), "Column of gauge B (transmitted wave).");
+          prm.declare("Incident column", "2", Anything(),
+                      "Column of the incident bar's gauge; two columns (comma-separated), of two gauges on "
+                      "opposite sides of the bar, are averaged, which cancels the bar's bending.");
+          prm.declare("Transmitted column", "3", Anything(), "Column(s) of the transmitted bar's gauge, as above.");
           prm.declare("Time scale", "1", Double(0), "Factor that turns the time column into seconds (1e-6 for us).");
-          prm.declare("Signal units", "strain", Selection("strain|volts"),
-                      "strain: engineering strain, tension positive. volts: bridge output, converted with the "
-                      "bridge entries below.");
-          prm.declare("Gauge factor", "2.0", Double(0), "Strain-gauge factor GF.");
-          prm.declare("Bridge excitation", "10", Double(0), "Bridge excitation voltage V_ex, V.");
-          prm.declare("Amplifier gain", "1", Double(0), "Amplifier gain G between bridge and recorder.");
-          prm.declare("Active arms", "1", Selection("1|2|4"),
-                      "Active gauges in the Wheatstone bridge: 1 quarter, 2 half, 4 full; eps = 4 V / (N GF V_ex G).");
-          prm.declare("Compression sign", "negative", Selection("negative|positive"),
-                      "Sign of a compressive wave in the record; 'positive' flips every signal.");
           prm.declare("Specimen gauge columns", "", Anything(),
                       "Columns of the specimen gauges SG1, SG2, ... glued across the loading axis (numbers or "
-                      "header names, comma-separated; empty for none), on the record's clock and in its units "
-                      "and bridge conversion, tension positive.");
+                      "header names, comma-separated; empty for none), on the record's clock, read through the "
+                      "Specimen gauge channel, tension positive.");
+          prm.declare("Baseline", "pre-trigger", Selection("pre-trigger|none"),
+                      "pre-trigger: subtract each channel's mean before the incident pulse's foot (a bridge's "
+                      "offset); none: analyse the record as it is.");
+          prm.declare("Smoothing", "0", Double(0),
+                      "Width of a zero-phase smoothing of every channel, s: a centred moving average of that many "
+                      "seconds run twice (a triangle, so no front moves); 0: none.");
+          prm.declare("Window end", "pulse", Selection("pulse|record"),
+                      "pulse: the analysis ends when the last of the three waves is back at its baseline; record: "
+                      "it runs until the record ends (into the bars' later reflections).");
+          for (const char *channel : {"Incident channel", "Transmitted channel", "Specimen gauge channel"})
+            {
+              auto sub = prm.subsection(channel);
+              declare_channel(prm);
+            }
         }
         {
-          auto bars = prm.subsection("Bars");
-          prm.declare("Young's modulus", "210e9", Double(0), "E of both bars, Pa.");
-          prm.declare("Density", "7800", Double(0), "Density of both bars, kg/m^3.");
-          prm.declare("Diameter", "0.05", Double(0), "Bar diameter, m.");
-          prm.declare("Cross section", "round", Selection("round|strip"),
-                      "round: A = pi d^2/4 (a lab bar); strip: A = d t with t the specimen thickness (a 2D model).");
-          prm.declare("Gauge A to specimen", "0.75", Double(0), "Distance from gauge A to the incident bar's specimen face, m.");
-          prm.declare("Gauge B to specimen", "0.375", Double(0), "Distance from the transmitted bar's specimen face to gauge B, m.");
+          auto bar = prm.subsection("Incident bar");
+          declare_bar(prm, "the incident bar's gauge to its specimen face");
+        }
+        {
+          auto bar = prm.subsection("Transmitted bar");
+          declare_bar(prm, "the transmitted bar's specimen face to its gauge");
         }
         {
           auto specimen = prm.subsection("Specimen");
@@ -74,25 +161,33 @@ namespace kolsky::scenes
           file_ = prm.get_input_file("File");
           table_ = prm.read_referenced("File", [&] { return core::read_csv_table(file_, 3); });
           time_ = table_.column_index(prm.get("Time column"), file_);
-          incident_ = table_.column_index(prm.get("Incident column"), file_);
-          transmitted_ = table_.column_index(prm.get("Transmitted column"), file_);
+          incident_ = columns(prm, "Incident column");
+          transmitted_ = columns(prm, "Transmitted column");
           time_scale_ = prm.get_positive("Time scale");
-          volts_ = prm.get("Signal units") == "volts";
-          gauge_factor_ = prm.get_positive("Gauge factor");
-          excitation_ = prm.get_positive("Bridge excitation");
-          gain_ = prm.get_positive("Amplifier gain");
-          arms_ = unsigned(prm.get_integer("Active arms"));
-          sign_ = prm.get("Compression sign") == "positive" ? -1.0 : 1.0;
           specimen_gauges_.clear();
           if (!prm.get("Specimen gauge columns").empty())
             for (const std::string &column : prm.get_list("Specimen gauge columns"))
               specimen_gauges_.push_back(table_.column_index(column, file_));
-          const auto &t = table_.columns[time_];
           table_.uniform_interval(time_, file_);
-          if (t.size() < analysis::minimum_record_samples)
-            throw core::InputError(file_ + ": the record holds " + std::to_string(t.size()) +
+          if (table_.rows() < analysis::minimum_record_samples)
+            throw core::InputError(file_ + ": the record holds " + std::to_string(table_.rows()) +
                                    " samples: the three-wave analysis needs at least " +
                                    std::to_string(analysis::minimum_record_samples));
+          setup_.remove_baseline = prm.get("Baseline") == "pre-trigger";
+          smoothing_ = prm.get_double("Smoothing");
+          setup_.end_with_pulse = prm.get("Window end") == "pulse";
+          {
+            auto sub = prm.subsection("Incident channel");
+            incident_channel_ = parse_channel(prm);
+          }
+          {
+            auto sub = prm.subsection("Transmitted channel");
+            transmitted_channel_ = parse_channel(prm);
+          }
+          {
+            auto sub = prm.subsection("Specimen gauge channel");
+            specimen_channel_ = parse_channel(prm);
+          }
         }
         {
           auto specimen = prm.subsection("Specimen");
@@ -106,16 +201,16 @@ namespace kolsky::scenes
                           " Record/Specimen gauge columns");
         }
         {
-          auto bars = prm.subsection("Bars");
-          const double d = prm.get_positive("Diameter");
-          for (auto *bar : {&setup_.incident_bar, &setup_.transmitted_bar})
-            {
-              bar->youngs_modulus = prm.get_positive("Young's modulus");
-              bar->density = prm.get_positive("Density");
-              bar->area = prm.get("Cross section") == "round" ? M_PI * d * d / 4 : d * setup_.specimen_thickness;
-            }
-          setup_.gauge_a_to_specimen = prm.get_positive("Gauge A to specimen");
-          setup_.gauge_b_to_specimen = prm.get_positive("Gauge B to specimen");
+          auto bar = prm.subsection("Incident bar");
+          const BarInput b = parse_bar(prm, setup_.specimen_thickness);
+          setup_.incident_bar = b.bar;
+          setup_.gauge_a_to_specimen = b.gauge_distance;
+        }
+        {
+          auto bar = prm.subsection("Transmitted bar");
+          const BarInput b = parse_bar(prm, setup_.specimen_thickness);
+          setup_.transmitted_bar = b.bar;
+          setup_.gauge_b_to_specimen = b.gauge_distance;
         }
         analysis::ThreeWaveParameters::parse(prm, setup_);
         rupture_ = analysis::GaugeRuptureParameters::parse(prm);
@@ -123,20 +218,7 @@ namespace kolsky::scenes
 
       void run(RunContext &context) override
       {
-        analysis::GaugeRecord record;
-        const auto &t = table_.columns[time_];
-        // The time column is uniform within printed round-off (checked when
-        // it was read, so no row is missing): the exact grid of its mean step
-        // keeps the round-off from counting as non-uniform sampling.
-        const double dt = (t.back() - t.front()) / double(t.size() - 1);
-        const double scale =
-          volts_ ? analysis::bridge_voltage_to_strain(1.0, gauge_factor_, excitation_, gain_, arms_) : 1.0;
-        for (std::size_t i = 0; i < t.size(); ++i)
-          {
-            record.time.push_back((t.front() + double(i) * dt) * time_scale_);
-            record.incident.push_back(sign_ * scale * table_.columns[incident_][i]);
-            record.transmitted.push_back(sign_ * scale * table_.columns[transmitted_][i]);
-          }
+        const analysis::GaugeRecord record = read_record();
         analysis::ThreeWaveResult result;
         try
           {
@@ -148,15 +230,25 @@ namespace kolsky::scenes
           }
         analysis::write_three_wave(result, context.results, context.summary);
         if (!specimen_gauges_.empty())
-          write_specimen_gauges(record, result, scale, context);
-        context.summary.set("record.file", file_);
-        context.summary.set("record.samples", record.time.size());
-        context.summary.set("record.sample_interval_s", dt * time_scale_);
-        std::cout << "peak tensile stress " << result.dynamic_tensile_strength / 1e6 << " MPa at "
-                  << result.time_of_peak * 1e6 << " us; stress rate " << result.stress_rate_fit / 1e9
-                  << " GPa/s and strain rate " << result.strain_rate << " /s by the 10-90 % fit, "
-                  << result.stress_rate_secant / 1e9 << " GPa/s and " << result.strain_rate_secant
-                  << " /s as peak over time of peak" << std::endl;
+          write_specimen_gauges(record, result, context);
+        auto &S = context.summary;
+        S.set("record.file", file_);
+        S.set("record.samples", record.time.size());
+        S.set("record.sample_interval_s", dt_);
+        S.set("record.incident_channel", incident_channel_.describe() + gauges_note(incident_));
+        S.set("record.transmitted_channel", transmitted_channel_.describe() + gauges_note(transmitted_));
+        S.set("record.baseline", setup_.remove_baseline ? "pre-trigger mean of each channel subtracted" : "none");
+        S.set("record.smoothing", smoothing_samples_ > 1
+                                    ? "zero phase: centred moving average of " + std::to_string(smoothing_samples_) +
+                                        " samples, run twice"
+                                    : std::string("none"));
+        S.set("record.window_end", setup_.end_with_pulse ? "with the pulse" : "with the record");
+        std::cout << "incident front at gauge A " << result.gauge_a_front_time * 1e6 << " us ("
+                  << result.pretrigger_samples << " pre-trigger samples); peak tensile stress "
+                  << result.dynamic_tensile_strength / 1e6 << " MPa at " << result.time_of_peak * 1e6
+                  << " us; stress rate " << result.stress_rate_fit / 1e9 << " GPa/s and strain rate "
+                  << result.strain_rate << " /s by the 10-90 % fit, " << result.stress_rate_secant / 1e9
+                  << " GPa/s and " << result.strain_rate_secant << " /s as peak over time of peak" << std::endl;
         if (!result.warning.empty())
           std::cout << "warning: " << result.warning << std::endl;
       }
@@ -164,15 +256,63 @@ namespace kolsky::scenes
       std::vector<std::string> series_names() const override { return {"three_wave"}; }
 
     private:
+      /// One or two columns of one bar's gauges.
+      std::vector<std::size_t> columns(const core::ParameterSet &prm, const std::string &entry) const
+      {
+        std::vector<std::size_t> c;
+        for (const std::string &column : prm.get_list(entry))
+          c.push_back(table_.column_index(column, file_));
+        prm.require(c.size() == 1 || c.size() == 2, entry,
+                    "expected one column, or two (comma-separated) of two gauges on the same bar");
+        return c;
+      }
+
+      std::string gauges_note(const std::vector<std::size_t> &gauges) const
+      {
+        return gauges.size() > 1 ? "; the mean of two gauges (columns " + std::to_string(gauges[0] + 1) + " and " +
+                                     std::to_string(gauges[1] + 1) + ")"
+                                 : "";
+      }
+
+      std::vector<double> channel(const std::vector<std::size_t> &gauges,
+                                  const analysis::ChannelCalibration &calibration) const
+      {
+        std::vector<const std::vector<double> *> g;
+        for (const std::size_t c : gauges)
+          g.push_back(&table_.columns[c]);
+        return analysis::smooth_zero_phase(analysis::channel_strain(g, calibration), smoothing_samples_);
+      }
+
+      /// The record in strain, tension positive, on the exact grid of the
+      /// time column's mean step: the column is uniform within printed
+      /// round-off (checked when it was read, so no row is missing), and the
+      /// grid keeps the round-off from counting as non-uniform sampling.
+      analysis::GaugeRecord read_record()
+      {
+        const auto &t = table_.columns[time_];
+        const double step = (t.back() - t.front()) / double(t.size() - 1);
+        dt_ = step * time_scale_;
+        smoothing_samples_ = smoothing_ > 0 ? std::size_t(std::lround(smoothing_ / dt_)) | 1u : 0;
+        analysis::GaugeRecord record;
+        for (std::size_t i = 0; i < t.size(); ++i)
+          record.time.push_back((t.front() + double(i) * step) * time_scale_);
+        record.incident = channel(incident_, incident_channel_);
+        record.transmitted = channel(transmitted_, transmitted_channel_);
+        return record;
+      }
+
       /// The specimen gauges on the faces' clock: a sample taken at record
       /// time t belongs to face time t - t_front - L_A / c, when the stress
       /// the three-wave analysis gives acted on the disc.
       void write_specimen_gauges(const analysis::GaugeRecord &record, const analysis::ThreeWaveResult &waves,
-                                 double scale, RunContext &context) const
+                                 RunContext &context) const
       {
         const double shift = waves.gauge_a_front_time +
                              setup_.gauge_a_to_specimen / setup_.incident_bar.wave_speed();
         const double dt = waves.time.size() > 1 ? waves.time[1] - waves.time[0] : 0;
+        std::vector<std::vector<double>> gauge;
+        for (const std::size_t c : specimen_gauges_)
+          gauge.push_back(channel({c}, specimen_channel_));
         std::vector<double> time, stress;
         std::vector<std::vector<double>> strain(specimen_gauges_.size());
         for (std::size_t i = 0; i < record.time.size(); ++i)
@@ -185,7 +325,7 @@ namespace kolsky::scenes
             time.push_back(tau);
             stress.push_back((1 - w) * waves.tensile_stress[k] + w * waves.tensile_stress[k + 1]);
             for (std::size_t g = 0; g < specimen_gauges_.size(); ++g)
-              strain[g].push_back(sign_ * scale * table_.columns[specimen_gauges_[g]][i]);
+              strain[g].push_back(gauge[g][i]);
           }
         const auto rupture = analysis::write_specimen_gauge_ruptures(context.summary, gauge_positions_, time, strain,
                                                                      stress, rupture_);
@@ -197,12 +337,12 @@ namespace kolsky::scenes
 
       std::string file_;
       core::CsvTable table_;
-      std::size_t time_ = 0, incident_ = 1, transmitted_ = 2;
-      double time_scale_ = 1, gauge_factor_ = 2, excitation_ = 10, gain_ = 1, sign_ = 1;
-      unsigned arms_ = 1;
-      bool volts_ = false;
+      std::size_t time_ = 0;
+      std::vector<std::size_t> incident_, transmitted_, specimen_gauges_;
+      double time_scale_ = 1, smoothing_ = 0, dt_ = 0;
+      std::size_t smoothing_samples_ = 0;
+      analysis::ChannelCalibration incident_channel_, transmitted_channel_, specimen_channel_;
       analysis::ThreeWaveSetup setup_;
-      std::vector<std::size_t> specimen_gauges_;
       std::vector<double> gauge_positions_;
       analysis::GaugeRuptureSettings rupture_;
     };
