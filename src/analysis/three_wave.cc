@@ -1,3 +1,4 @@
+#include <kolsky/analysis/disc_elasticity.h>
 #include <kolsky/analysis/three_wave.h>
 
 #include <algorithm>
@@ -89,6 +90,24 @@ namespace kolsky::analysis
 
   namespace
   {
+    /// The specimen's stress of the force P (N): a disc's centre tension, a
+    /// cylinder's axial compression.
+    double specimen_stress(const ThreeWaveSetup &setup, double force)
+    {
+      const double d = setup.specimen_diameter;
+      switch (setup.specimen)
+        {
+          case SpecimenShape::cylinder:
+            return force / (M_PI * d * d / 4);
+          case SpecimenShape::flattened_disc:
+            return 2 * force / (M_PI * d * setup.specimen_thickness) *
+                   disc_stress(0, 0, d, 0.5 * setup.flattening_deg * M_PI / 180)[1];
+          case SpecimenShape::disc:
+          default:
+            return 2 * force / (M_PI * d * setup.specimen_thickness);
+        }
+    }
+
     /// Linear interpolation of a uniformly sampled signal at time t; 0 outside.
     double sample(const std::vector<double> &signal, double t0, double dt, double t)
     {
@@ -354,21 +373,20 @@ namespace kolsky::analysis
         }
       // Each wave is alone at its gauge, so that its strain's sign gives its
       // modulus in a bimodular bar.
-      const double specimen = M_PI * setup.specimen_diameter * setup.specimen_thickness;
       for (double tau = 0; tau <= end; tau += dt)
         {
-          const double in = tau < separation ? sample(record.incident, t0, dt, t_front + tau) : 0.0;
-          const double re = sample(record.incident, t0, dt, t_front + separation + tau);
-          const double tr = sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau);
-          const double p1 = setup.incident_bar.force(in, re);
-          const double p2 = setup.transmitted_bar.force(tr);
           r.time.push_back(tau);
-          r.incident.push_back(in);
-          r.reflected.push_back(re);
-          r.transmitted.push_back(tr);
+          r.incident.push_back(tau < separation ? sample(record.incident, t0, dt, t_front + tau) : 0.0);
+          r.reflected.push_back(sample(record.incident, t0, dt, t_front + separation + tau));
+          r.transmitted.push_back(sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau));
+        }
+      for (std::size_t i = 0; i < r.time.size(); ++i)
+        {
+          const double p1 = setup.incident_bar.force(r.incident[i], r.reflected[i]);
+          const double p2 = setup.transmitted_bar.force(r.transmitted[i]);
           r.force_incident_face.push_back(p1);
           r.force_transmitted_face.push_back(p2);
-          r.tensile_stress.push_back(2 * 0.5 * (p1 + p2) / specimen);
+          r.tensile_stress.push_back(specimen_stress(setup, 0.5 * (p1 + p2)));
           const double sum = p1 + p2;
           r.eta.push_back(sum != 0 ? 2 * (p1 - p2) / sum : std::nan(""));
           r.xi.push_back(r.eta.back() / 4);
@@ -423,10 +441,13 @@ namespace kolsky::analysis
         i90 = std::min(ip + 1, i10 + 2);
       r.stress_rate_fit = fit_line(r.time, r.tensile_stress, i10, i90 + 1).slope;
       r.stress_rate_secant = r.time_of_peak > 0 ? *peak / r.time_of_peak : std::nan("");
-      r.strain_rate = r.stress_rate_fit / setup.static_modulus;
-      r.strain_rate_secant = r.stress_rate_secant / setup.static_modulus;
+      // A disc's strain rate is its stress rate over its static modulus (the
+      // paper's eq. 5); a cylinder's is measured (compression_response).
+      const bool disc = setup.specimen != SpecimenShape::cylinder;
+      r.strain_rate = disc ? r.stress_rate_fit / setup.static_modulus : std::nan("");
+      r.strain_rate_secant = disc ? r.stress_rate_secant / setup.static_modulus : std::nan("");
       const auto one_wave = std::max_element(r.force_transmitted_face.begin(), r.force_transmitted_face.end());
-      r.one_wave_strength = 2 * *one_wave / (M_PI * setup.specimen_diameter * setup.specimen_thickness);
+      r.one_wave_strength = specimen_stress(setup, *one_wave);
       r.one_wave_time_of_peak = r.time[std::size_t(one_wave - r.force_transmitted_face.begin())];
       // A maximum in the last 2 % of the record is where the record stops, not
       // where the specimen failed: the strength is then only a lower bound.
@@ -455,6 +476,80 @@ namespace kolsky::analysis
       std::tie(r.eta_longest_start, r.eta_longest_end) = longest_window(r.time, r.eta, mask, tol);
       std::tie(r.xi_longest_start, r.xi_longest_end) = longest_window(r.time, r.xi, mask, tol);
     }
+    /// The cylinder's strain rates, strains and stresses by the 1-, 2- and
+    /// 3-wave relations, and their summaries.
+    void compression_response(const ThreeWaveSetup &setup, std::size_t ip, ThreeWaveResult &r)
+    {
+      const auto &A = setup.incident_bar, &B = setup.transmitted_bar;
+      const double ca = A.wave_speed(), cb = B.wave_speed(), L = setup.specimen_length;
+      const double area = M_PI * setup.specimen_diameter * setup.specimen_diameter / 4;
+      const double ratio = B.youngs_modulus * B.area / (A.youngs_modulus * A.area); // P2 = P1: eps_r of eps_t
+      auto &c = r.compression;
+      const std::size_t n = r.time.size();
+      for (auto *v : {c.strain_rate, c.strain, c.stress})
+        for (int k = 0; k < 3; ++k)
+          v[k].assign(n, 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const double ei = r.incident[i], er = r.reflected[i], et = r.transmitted[i];
+          const double er_2 = ratio * et - ei; // the reflected wave that equal forces imply
+          c.strain_rate[0][i] = 2 * ca * er / L;
+          c.strain_rate[1][i] = (ca * (er_2 - ei) + cb * et) / L;
+          c.strain_rate[2][i] = (ca * (er - ei) + cb * et) / L;
+          c.stress[0][i] = r.force_transmitted_face[i] / area;
+          c.stress[1][i] = r.force_incident_face[i] / area;
+          c.stress[2][i] = r.tensile_stress[i];
+        }
+      const double dt = n > 1 ? r.time[1] - r.time[0] : 0;
+      for (int k = 0; k < 3; ++k)
+        {
+          for (std::size_t i = 1; i < n; ++i)
+            c.strain[k][i] = c.strain[k][i - 1] + 0.5 * dt * (c.strain_rate[k][i - 1] + c.strain_rate[k][i]);
+          const auto peak = std::max_element(c.stress[k].begin(), c.stress[k].end());
+          c.peak_stress[k] = *peak;
+          c.strain_at_peak[k] = c.strain[k][std::size_t(peak - c.stress[k].begin())];
+          c.final_strain[k] = n ? c.strain[k].back() : 0.0;
+        }
+      // The mean rates over the plateau of the rate history: the loaded
+      // samples (the 3-wave stress at least half its peak, within the
+      // equilibrium window around the peak when there is one) whose 3-wave
+      // rate is within 10 % of its median over them. The rise, where an
+      // elastic specimen's rate overshoots, and the incident's tail, where
+      // the rate falls while the specimen still flows, are left out.
+      const bool window = std::isfinite(r.eta_window_start);
+      std::vector<std::size_t> loaded;
+      for (std::size_t i = 0; i < n; ++i)
+        if (c.stress[2][i] >= 0.5 * c.peak_stress[2] &&
+            (!window || (r.time[i] >= r.eta_window_start && r.time[i] <= r.eta_window_end)))
+          loaded.push_back(i);
+      std::vector<double> rates;
+      for (const std::size_t i : loaded)
+        rates.push_back(c.strain_rate[2][i]);
+      const double m = median(rates);
+      std::vector<std::size_t> plateau;
+      for (const std::size_t i : loaded)
+        if (std::abs(c.strain_rate[2][i] - m) <= 0.1 * std::abs(m))
+          plateau.push_back(i);
+      c.rate_window = std::string("the rate plateau: samples where the 3-wave stress is at least half its peak") +
+                      (window ? " within the equilibrium window" : " (no equilibrium window at the peak)") +
+                      " and the 3-wave rate within 10 % of its median there";
+      c.rate_window_start = plateau.empty() ? std::nan("") : r.time[plateau.front()];
+      c.rate_window_end = plateau.empty() ? std::nan("") : r.time[plateau.back()];
+      for (int k = 0; k < 3; ++k)
+        {
+          double sum = 0;
+          for (const std::size_t i : plateau)
+            sum += c.strain_rate[k][i];
+          c.mean_strain_rate[k] = plateau.empty() ? std::nan("") : sum / double(plateau.size());
+        }
+      std::size_t i10 = 0;
+      while (i10 < ip && c.stress[2][i10] < 0.1 * c.peak_stress[2])
+        ++i10;
+      std::size_t i50 = i10;
+      while (i50 < ip && c.stress[2][i50] < 0.5 * c.peak_stress[2])
+        ++i50;
+      c.modulus_fit = i50 >= i10 + 3 ? fit_line(c.strain[2], c.stress[2], i10, i50).slope : std::nan("");
+    }
   } // namespace
 
   ThreeWaveResult analyse_three_waves(const GaugeRecord &input, const ThreeWaveSetup &setup)
@@ -481,6 +576,19 @@ namespace kolsky::analysis
       end_with_the_pulse(setup, r);
     const std::size_t ip = measure_peak_and_rates(setup, r);
     find_equilibrium_windows(setup, ip, r);
+    r.peak_force_incident_face = *std::max_element(r.force_incident_face.begin(), r.force_incident_face.end());
+    r.peak_force_transmitted_face =
+      *std::max_element(r.force_transmitted_face.begin(), r.force_transmitted_face.end());
+    for (std::size_t i = 0; i < r.time.size(); ++i)
+      r.peak_force_mean = std::max(r.peak_force_mean, 0.5 * (r.force_incident_face[i] + r.force_transmitted_face[i]));
+    r.eta_at_peak = r.eta[ip];
+    r.specimen = setup.specimen;
+    if (setup.specimen == SpecimenShape::cylinder)
+      {
+        if (!(setup.specimen_length > 0))
+          throw std::invalid_argument("a cylinder needs its length along the bars' axis");
+        compression_response(setup, ip, r);
+      }
     if (setup.incident_bar.bimodular())
       {
         const std::string bimodular =

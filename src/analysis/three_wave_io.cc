@@ -101,26 +101,91 @@ namespace kolsky::analysis
     return rupture;
   }
 
+  namespace
+  {
+    const char *form[3] = {"1wave", "2wave", "3wave"};
+
+    /// A cylinder's stress, strain and rates by the three forms, and where
+    /// each comes from.
+    void write_compression(const ThreeWaveResult &r, io::Summary &S)
+    {
+      const auto &c = r.compression;
+      S.set("peak_stress_Pa", c.peak_stress[2]);
+      S.set("peak_stress_source", "3-wave: (P1 + P2) / (2 A_s), A_s = pi d^2 / 4, compression positive");
+      S.set("time_of_peak_s", r.time_of_peak);
+      S.set("strain_rate_per_s", c.mean_strain_rate[2]);
+      S.set("strain_rate_source", "3-wave: (c_A (eps_r - eps_i) + c_B eps_t) / L, the mean over " + c.rate_window);
+      S.set("strain_rate_window_s", std::vector<double>{c.rate_window_start, c.rate_window_end});
+      S.set("strain_at_peak_stress", c.strain_at_peak[2]);
+      S.set("final_strain", c.final_strain[2]);
+      S.set("strain_source", "the time integral of the strain rate from the front's arrival at the face "
+                             "(engineering strain, compression positive)");
+      S.set("elastic_modulus_fit_Pa", c.modulus_fit);
+      S.set("elastic_modulus_source", "slope of the 3-wave stress over strain while it loads from 10 % to 50 % of "
+                                      "its peak (in a Kolsky bar, a lower bound of the modulus)");
+      for (int k = 0; k < 2; ++k)
+        {
+          const std::string key = std::string("three_wave.") + form[k] + ".";
+          S.set(key + "peak_stress_Pa", c.peak_stress[k]);
+          S.set(key + "strain_rate_per_s", c.mean_strain_rate[k]);
+          S.set(key + "strain_at_peak_stress", c.strain_at_peak[k]);
+          S.set(key + "final_strain", c.final_strain[k]);
+        }
+      S.set("three_wave.1wave.source", "stress P2 / A_s (transmitted wave); rate 2 c_A eps_r / L (reflected wave, "
+                                       "identical bars in equilibrium)");
+      S.set("three_wave.2wave.source", "stress P1 / A_s (incident and reflected waves); rate with eps_r from equal "
+                                       "forces, E_B A_B eps_t / (E_A A_A) - eps_i (incident and transmitted waves)");
+    }
+  } // namespace
+
   void write_three_wave(const ThreeWaveResult &r, io::ResultsFile &results, io::Summary &summary)
   {
-    auto &series = results.create_series("three_wave", {{"time", "s"},
-                                                        {"incident_strain", "1"},
-                                                        {"reflected_strain", "1"},
-                                                        {"transmitted_strain", "1"},
-                                                        {"force_incident_face", "N"},
-                                                        {"force_transmitted_face", "N"},
-                                                        {"tensile_stress", "Pa"},
-                                                        {"eta", "1"},
-                                                        {"xi", "1"}});
+    const bool cylinder = r.specimen == SpecimenShape::cylinder;
+    std::vector<io::TimeSeries::Column> columns{{"time", "s"},
+                                                {"incident_strain", "1"},
+                                                {"reflected_strain", "1"},
+                                                {"transmitted_strain", "1"},
+                                                {"force_incident_face", "N"},
+                                                {"force_transmitted_face", "N"},
+                                                {cylinder ? "stress" : "tensile_stress", "Pa"},
+                                                {"eta", "1"},
+                                                {"xi", "1"}};
+    const std::pair<const char *, const char *> quantities[] = {{"strain_rate_", "1/s"}, {"strain_", "1"},
+                                                                {"stress_", "Pa"}};
+    if (cylinder)
+      for (const auto &[quantity, unit] : quantities)
+        for (const char *f : form)
+          columns.push_back({quantity + std::string(f), unit});
+    auto &series = results.create_series("three_wave", columns);
     for (std::size_t i = 0; i < r.time.size(); ++i)
-      series.append({r.time[i], r.incident[i], r.reflected[i], r.transmitted[i], r.force_incident_face[i],
-                     r.force_transmitted_face[i], r.tensile_stress[i], r.eta[i], r.xi[i]});
-    summary.set("dynamic_tensile_strength_Pa", r.dynamic_tensile_strength);
-    summary.set("time_of_peak_s", r.time_of_peak);
-    summary.set("stress_rate_Pa_per_s", r.stress_rate_fit);
-    summary.set("strain_rate_per_s", r.strain_rate);
-    summary.set("stress_rate_secant_Pa_per_s", r.stress_rate_secant);
-    summary.set("strain_rate_secant_per_s", r.strain_rate_secant);
+      {
+        std::vector<double> row{r.time[i], r.incident[i], r.reflected[i], r.transmitted[i], r.force_incident_face[i],
+                                r.force_transmitted_face[i], r.tensile_stress[i], r.eta[i], r.xi[i]};
+        if (cylinder)
+          for (const auto *v : {r.compression.strain_rate, r.compression.strain, r.compression.stress})
+            for (int k = 0; k < 3; ++k)
+              row.push_back(v[k][i]);
+        series.append(row);
+      }
+    if (cylinder)
+      write_compression(r, summary);
+    else
+      {
+        summary.set("dynamic_tensile_strength_Pa", r.dynamic_tensile_strength);
+        summary.set("time_of_peak_s", r.time_of_peak);
+        summary.set("stress_rate_Pa_per_s", r.stress_rate_fit);
+        summary.set("strain_rate_per_s", r.strain_rate);
+        summary.set("stress_rate_secant_Pa_per_s", r.stress_rate_secant);
+        summary.set("strain_rate_secant_per_s", r.strain_rate_secant);
+        summary.set("three_wave.one_wave_peak_stress_Pa", r.one_wave_strength);
+        summary.set("three_wave.one_wave_time_of_peak_s", r.one_wave_time_of_peak);
+      }
+    summary.set("peak_force_incident_face_N", r.peak_force_incident_face);
+    summary.set("peak_force_transmitted_face_N", r.peak_force_transmitted_face);
+    summary.set("peak_force_mean_N", r.peak_force_mean);
+    summary.set("eta_at_peak", r.eta_at_peak);
+    summary.set("three_wave.forces_source", "P1 = E_A A_A (eps_i + eps_r), P2 = E_B A_B eps_t at the faces, "
+                                            "Pm = (P1 + P2) / 2, compression positive");
     summary.set("equilibrium_window_s", std::vector<double>{r.eta_window_start, r.eta_window_end});
     summary.set("equilibrium_window_xi_s", std::vector<double>{r.xi_window_start, r.xi_window_end});
     summary.set("three_wave.equilibrium_window_length_s", r.eta_window_end - r.eta_window_start);
@@ -139,8 +204,6 @@ namespace kolsky::analysis
     summary.set("three_wave.front_threshold", r.front_threshold);
     summary.set("three_wave.incident_duration_s", r.incident_duration);
     summary.set("three_wave.analysed_until_s", r.time.empty() ? 0.0 : r.time.back());
-    summary.set("three_wave.one_wave_peak_stress_Pa", r.one_wave_strength);
-    summary.set("three_wave.one_wave_time_of_peak_s", r.one_wave_time_of_peak);
     // How much of the incident pulse comes back and goes on: energy ratios
     // of the waves (sum of squared strain times impedance).
     double e_in = 0, e_re = 0, e_tr = 0, p_in = 0, p_re = 0, p_tr = 0;

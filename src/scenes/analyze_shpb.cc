@@ -143,9 +143,18 @@ namespace kolsky::scenes
         }
         {
           auto specimen = prm.subsection("Specimen");
-          prm.declare("Diameter", "0.05", Double(0), "Disc diameter D, m.");
-          prm.declare("Thickness", "0.015", Double(0), "Disc thickness t, m.");
-          prm.declare("Static modulus", "42.3e9", Double(0), "Static Young's modulus E_s for the strain rate, Pa.");
+          prm.declare("Shape", "disc", Selection("disc|flattened disc|cylinder"),
+                      "disc: a Brazilian disc, the tensile stress 2 P / (pi D t) at its centre; flattened disc: one "
+                      "with flats over the loading angle Flattening, Hondros' centre stress; cylinder: a cylinder "
+                      "in compression, its 1-, 2- and 3-wave strain rate, strain and stress.");
+          prm.declare("Diameter", "0.05", Double(0), "Disc or cylinder diameter D, m.");
+          prm.declare("Thickness", "0.015", Double(0), "Disc thickness t, m (a disc's only).");
+          prm.declare("Length", "0", Double(0),
+                      "Cylinder length L along the bars' axis, m (a cylinder's only, and required for it).");
+          prm.declare("Flattening", "20", Double(0, 90),
+                      "Loading angle 2 alpha of a flattened disc's flats, degrees (a flattened disc's only).");
+          prm.declare("Static modulus", "42.3e9", Double(0),
+                      "Static Young's modulus E_s of a disc, for its strain rate sigma_dot / E_s, Pa.");
           prm.declare("Gauge positions", "0, 0.0125, -0.0125", dealii::Patterns::List(Double()),
                       "x of the specimen gauges SG1, SG2, ... on the loading axis (disc centre at 0), m; one per "
                       "specimen gauge column.");
@@ -194,6 +203,19 @@ namespace kolsky::scenes
           setup_.specimen_diameter = prm.get_positive("Diameter");
           setup_.specimen_thickness = prm.get_positive("Thickness");
           setup_.static_modulus = prm.get_positive("Static modulus");
+          const std::string shape = prm.get("Shape");
+          setup_.specimen = shape == "cylinder"         ? analysis::SpecimenShape::cylinder
+                            : shape == "flattened disc" ? analysis::SpecimenShape::flattened_disc
+                                                        : analysis::SpecimenShape::disc;
+          setup_.specimen_length = prm.get_double("Length");
+          if (setup_.specimen == analysis::SpecimenShape::cylinder)
+            prm.require(setup_.specimen_length > 0, "Length",
+                        "expected the cylinder's length along the bars' axis in m (a cylinder has no default length)");
+          setup_.flattening_deg = prm.get_double("Flattening");
+          if (setup_.specimen == analysis::SpecimenShape::flattened_disc)
+            prm.require(setup_.flattening_deg > 0, "Flattening", "expected a loading angle above 0 degrees for a flattened "
+                                                                 "disc (a plain disc is Shape = disc)");
+          shape_ = shape;
           gauge_positions_ = prm.get_double_list("Gauge positions");
           if (!specimen_gauges_.empty())
             prm.require(gauge_positions_.size() == specimen_gauges_.size(), "Gauge positions",
@@ -243,12 +265,25 @@ namespace kolsky::scenes
                                         " samples, run twice"
                                     : std::string("none"));
         S.set("record.window_end", setup_.end_with_pulse ? "with the pulse" : "with the record");
+        S.set("specimen.shape", shape_);
         std::cout << "incident front at gauge A " << result.gauge_a_front_time * 1e6 << " us ("
-                  << result.pretrigger_samples << " pre-trigger samples); peak tensile stress "
-                  << result.dynamic_tensile_strength / 1e6 << " MPa at " << result.time_of_peak * 1e6
-                  << " us; stress rate " << result.stress_rate_fit / 1e9 << " GPa/s and strain rate "
-                  << result.strain_rate << " /s by the 10-90 % fit, " << result.stress_rate_secant / 1e9
-                  << " GPa/s and " << result.strain_rate_secant << " /s as peak over time of peak" << std::endl;
+                  << result.pretrigger_samples << " pre-trigger samples); P1 " << result.peak_force_incident_face
+                  << " N, P2 " << result.peak_force_transmitted_face << " N at their peaks" << std::endl;
+        if (setup_.specimen == analysis::SpecimenShape::cylinder)
+          {
+            const auto &c = result.compression;
+            std::cout << "peak stress " << c.peak_stress[2] / 1e6 << " MPa (3-wave; 1-wave "
+                      << c.peak_stress[0] / 1e6 << ", 2-wave " << c.peak_stress[1] / 1e6 << ") at "
+                      << result.time_of_peak * 1e6 << " us; strain rate " << c.mean_strain_rate[2]
+                      << " /s (3-wave; 1-wave " << c.mean_strain_rate[0] << ", 2-wave " << c.mean_strain_rate[1]
+                      << "); final strain " << c.final_strain[2] << std::endl;
+          }
+        else
+          std::cout << "peak tensile stress " << result.dynamic_tensile_strength / 1e6 << " MPa at "
+                    << result.time_of_peak * 1e6 << " us; stress rate " << result.stress_rate_fit / 1e9
+                    << " GPa/s and strain rate " << result.strain_rate << " /s by the 10-90 % fit, "
+                    << result.stress_rate_secant / 1e9 << " GPa/s and " << result.strain_rate_secant
+                    << " /s as peak over time of peak" << std::endl;
         if (!result.warning.empty())
           std::cout << "warning: " << result.warning << std::endl;
       }
@@ -335,7 +370,7 @@ namespace kolsky::scenes
         std::cout << " after the front reached the face" << std::endl;
       }
 
-      std::string file_;
+      std::string file_, shape_;
       core::CsvTable table_;
       std::size_t time_ = 0;
       std::vector<std::size_t> incident_, transmitted_, specimen_gauges_;

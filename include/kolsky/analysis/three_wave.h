@@ -35,8 +35,20 @@ namespace kolsky::analysis
     std::vector<double> transmitted; // strain at gauge B on the transmitted bar
   };
 
+  /// The specimen between the bars: what the faces' forces and velocities
+  /// measure of it.
+  enum class SpecimenShape
+  {
+    disc,           ///< Brazilian disc: sigma = 2 P / (pi D t) at the centre
+    flattened_disc, ///< a disc with flats over the loading angle 2 alpha: Hondros' centre stress
+    cylinder        ///< a cylinder in compression: strain rate, strain and stress along its axis
+  };
+
   struct ThreeWaveSetup
   {
+    SpecimenShape specimen = SpecimenShape::disc;
+    double flattening_deg = 0;   // loading angle 2 alpha of a flattened disc's flats, degrees
+    double specimen_length = 0;  // m, a cylinder's length along the bars' axis
     BarProperties incident_bar, transmitted_bar;
     double gauge_a_to_specimen = 0.75; // m, from gauge A to the incident bar's specimen face
     double gauge_b_to_specimen = 0.375; // m, from the transmitted bar's specimen face to gauge B
@@ -74,7 +86,10 @@ namespace kolsky::analysis
     std::vector<double> incident, reflected, transmitted; // strains at the faces
     std::vector<double> force_incident_face;    // P1 = -E A (eps_in + eps_re), N
     std::vector<double> force_transmitted_face; // P2 = -E A eps_tr, N
-    std::vector<double> tensile_stress;         // sigma = 2P/(pi D t), P = (P1+P2)/2, Pa
+    /// The specimen's stress from P = (P1+P2)/2: a disc's tensile stress at
+    /// the centre (2P/(pi D t), times Hondros' factor when flattened), a
+    /// cylinder's compressive stress P / (pi D^2 / 4), Pa.
+    std::vector<double> tensile_stress;
     std::vector<double> eta;                    // 2 (P1-P2)/(P1+P2)
     std::vector<double> xi;                     // (1/2)(s1-s2)/(s1+s2) = eta/4
 
@@ -121,6 +136,30 @@ namespace kolsky::analysis
     /// the failure, in the unloading).
     double eta_longest_start = 0, eta_longest_end = 0; // s
     double xi_longest_start = 0, xi_longest_end = 0;   // s
+    /// A cylinder's response, compression positive; index 0, 1, 2 for the
+    /// 1-wave (the reflected wave alone: rate 2 c_A eps_r / L, identical bars
+    /// in equilibrium; stress P2 / A_s), 2-wave (incident and transmitted, the
+    /// reflected wave from force equilibrium; stress P1 / A_s) and 3-wave
+    /// ((c_A (eps_r - eps_i) + c_B eps_t) / L; stress (P1 + P2) / (2 A_s))
+    /// analyses. Empty for a disc.
+    struct Compression
+    {
+      std::vector<double> strain_rate[3]; // 1/s
+      std::vector<double> strain[3];      // engineering strain, the time integral of the rate
+      std::vector<double> stress[3];      // Pa
+      double peak_stress[3] = {0, 0, 0};
+      double mean_strain_rate[3] = {0, 0, 0}; // over rate_window
+      double strain_at_peak[3] = {0, 0, 0};   // of each form's own stress peak
+      double final_strain[3] = {0, 0, 0};     // at the end of the analysed window
+      double rate_window_start = 0, rate_window_end = 0; // s
+      std::string rate_window; // where the mean rates come from
+      /// Slope of the 3-wave stress over strain while it loads from 10 % to
+      /// 50 % of its peak, Pa (NaN with fewer than three samples there).
+      double modulus_fit = 0;
+    } compression;
+    SpecimenShape specimen = SpecimenShape::disc;
+    double peak_force_incident_face = 0, peak_force_transmitted_face = 0, peak_force_mean = 0; // N
+    double eta_at_peak = 0; // eta at the stress peak
     /// Non-empty when the incident and reflected waves overlap at gauge A (the
     /// separation by windows is then only approximate) or the stress still
     /// rises at the end of the record.

@@ -311,3 +311,123 @@ TEST(ThreeWave, RefusesAChannelOfTheWrongPolarity)
         }
     }
 }
+
+namespace
+{
+  /// A cylinder of known response between identical bars: elastic with
+  /// modulus Es up to the flow stress sy, then perfectly plastic. The record
+  /// is built from the 1-wave relations it obeys in equilibrium: given the
+  /// incident wave eps_i at the face, eps_t = -sigma A_s / (E A_b), eps_r =
+  /// eps_t - eps_i, and the specimen's rate 2 c eps_r / L drives sigma.
+  struct Cylinder
+  {
+    double Es = 70e9, sy = 300e6, L = 0.005, d = 0.01;
+    double t_start = 50e-6, dt = 0.1e-6;
+    ThreeWaveSetup setup;
+    GaugeRecord record;
+    std::vector<double> tau, er, et, rate, strain; // the response on a grid of dt / 10
+    double plateau_rate = 0;
+
+    static double incident(double t)
+    {
+      // -1e-3 with 10 us sin^2 ramps either side of an 80 us flat top.
+      if (t <= 0 || t >= 100e-6)
+        return 0.0;
+      const double ramp = t < 10e-6 ? std::pow(std::sin(M_PI * t / 20e-6), 2)
+                          : t > 90e-6 ? std::pow(std::sin(M_PI * (100e-6 - t) / 20e-6), 2)
+                                      : 1.0;
+      return -1e-3 * ramp;
+    }
+
+    double at(const std::vector<double> &v, double t) const
+    {
+      const double h = dt / 10, s = t / h;
+      if (s <= 0 || s >= double(v.size() - 1))
+        return 0.0;
+      const auto i = std::size_t(s);
+      return v[i] + (s - double(i)) * (v[i + 1] - v[i]);
+    }
+
+    void build()
+    {
+      setup.specimen = SpecimenShape::cylinder;
+      setup.specimen_diameter = d;
+      setup.specimen_length = L;
+      setup.incident_bar.area = setup.transmitted_bar.area = M_PI * 0.01 * 0.01;
+      const double E = setup.incident_bar.youngs_modulus, c = setup.incident_bar.wave_speed();
+      const double k = M_PI * d * d / 4 / (E * setup.incident_bar.area);
+      plateau_rate = 2 * c * (1e-3 - sy * k) / L;
+      const double h = dt / 10;
+      double sigma = 0, eps = 0;
+      for (std::size_t i = 0; double(i) * h < 200e-6; ++i)
+        {
+          const double t = double(i) * h;
+          const double r = 2 * c * (-sigma * k - incident(t)) / L;
+          tau.push_back(t), et.push_back(-sigma * k), er.push_back(-sigma * k - incident(t));
+          rate.push_back(r), strain.push_back(eps);
+          // Explicit steps of 10 ps against the 5.8 us time constant
+          // E_s 2 c k / L of the specimen between the bars.
+          for (int sub = 0; sub < 1000; ++sub)
+            {
+              const double ts = t + sub * h / 1000;
+              const double rs = 2 * c * (-sigma * k - incident(ts)) / L;
+              if (sigma < sy || rs < 0)
+                sigma = std::min(sy, sigma + Es * rs * h / 1000);
+              eps += rs * h / 1000;
+            }
+        }
+      const double ta = setup.gauge_a_to_specimen / c, tb = setup.gauge_b_to_specimen / c;
+      for (std::size_t j = 0; double(j) * dt < 700e-6; ++j)
+        {
+          const double t = double(j) * dt;
+          record.time.push_back(t);
+          record.incident.push_back(incident(t - t_start) + at(er, t - t_start - 2 * ta));
+          record.transmitted.push_back(at(et, t - t_start - ta - tb));
+        }
+    }
+  };
+} // namespace
+
+TEST(ThreeWave, ACylinderOfKnownModulusAndFlowStress)
+{
+  Cylinder s;
+  s.setup.end_with_pulse = true;
+  s.build();
+  const auto r = analyse_three_waves(s.record, s.setup);
+  const auto &c = r.compression;
+  ASSERT_LT(r.time.back(), 190e-6); // within the generator's 200 us
+  ASSERT_EQ(c.stress[2].size(), r.time.size());
+  // Equal forces: the three forms agree, and the flow stress is the peak.
+  for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_NEAR(c.peak_stress[k], s.sy, 2e-3 * s.sy) << k;
+      EXPECT_NEAR(c.mean_strain_rate[k], s.plateau_rate, 0.01 * s.plateau_rate) << k;
+    }
+  // The plateau rate 2 c (1e-3 - sy A_s / (E A_b)) / L = 1332 /s.
+  EXPECT_NEAR(s.plateau_rate, 1332, 5);
+  // The strain is the generator's own integral of its rate, on a grid ten
+  // times finer; the loading's slope is Es.
+  double worst = 0;
+  for (std::size_t i = 0; i < r.time.size(); ++i)
+    worst = std::max(worst, std::abs(c.strain[2][i] - s.at(s.strain, r.time[i])));
+  EXPECT_LT(worst, 2e-3 * c.final_strain[2]);
+  EXPECT_NEAR(c.modulus_fit, s.Es, 0.02 * s.Es);
+  // A disc's quantities do not apply: no sigma_dot / E_s.
+  EXPECT_TRUE(std::isnan(r.strain_rate));
+  EXPECT_EQ(r.specimen, SpecimenShape::cylinder);
+}
+
+TEST(ThreeWave, AFlattenedDiscTakesHondrosCentreStress)
+{
+  Synthetic plain, flat;
+  flat.setup.specimen = SpecimenShape::flattened_disc;
+  flat.setup.flattening_deg = 20;
+  plain.build();
+  flat.build();
+  const auto a = analyse_three_waves(plain.record, plain.setup);
+  const auto b = analyse_three_waves(flat.record, flat.setup);
+  // Hondros at the centre: (sin 2 alpha - alpha) / sin alpha, alpha = 10 deg.
+  const double alpha = 10 * M_PI / 180;
+  EXPECT_NEAR(b.dynamic_tensile_strength / a.dynamic_tensile_strength,
+              (std::sin(2 * alpha) - alpha) / std::sin(alpha), 1e-5);
+}
