@@ -380,6 +380,30 @@ namespace kolsky::analysis
           r.reflected.push_back(sample(record.incident, t0, dt, t_front + separation + tau));
           r.transmitted.push_back(sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau));
         }
+      if (setup.dispersion)
+        {
+          // A phase correction moves content across the window's start (the
+          // dispersed waves' early parts, and what back-propagation
+          // advances): each wave is corrected from a lead before it, a tenth
+          // of the round trip, as far as the record reaches back, and the
+          // lead is then dropped.
+          const std::size_t lead = std::size_t(std::min(0.1 * separation, t_front - t0) / dt);
+          auto corrected = [&](auto &&wave_at, double distance, bool incident_bar) {
+            std::vector<double> w;
+            for (std::size_t i = 0; i < lead + r.time.size(); ++i)
+              w.push_back(wave_at((double(i) - double(lead)) * dt));
+            w = setup.dispersion(w, dt, distance, incident_bar);
+            return std::vector<double>(w.begin() + std::ptrdiff_t(lead), w.end());
+          };
+          r.incident = corrected(
+            [&](double tau) { return tau < separation ? sample(record.incident, t0, dt, t_front + tau) : 0.0; },
+            setup.gauge_a_to_specimen, true);
+          r.reflected = corrected([&](double tau) { return sample(record.incident, t0, dt, t_front + separation + tau); },
+                                  -setup.gauge_a_to_specimen, true);
+          r.transmitted =
+            corrected([&](double tau) { return sample(record.transmitted, t0, dt, t_front + travel_a + travel_b + tau); },
+                      -setup.gauge_b_to_specimen, false);
+        }
       for (std::size_t i = 0; i < r.time.size(); ++i)
         {
           const double p1 = setup.incident_bar.force(r.incident[i], r.reflected[i]);

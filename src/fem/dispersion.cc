@@ -208,7 +208,7 @@ namespace kolsky::fem
     {
       // the padding holds the slowest group arrivals of the returned window
       std::size_t n = 1;
-      while (n < 4 * signal.size() + std::size_t(4.0 * distance / (long_wave * dt)))
+      while (n < 4 * signal.size() + std::size_t(4.0 * std::abs(distance) / (long_wave * dt)))
         n <<= 1;
       std::vector<std::complex<double>> x(n, 0.0);
       for (std::size_t i = 0; i < signal.size(); ++i)
@@ -237,6 +237,21 @@ namespace kolsky::fem
                                 const DispersionCurve &curve)
   {
     return propagate_with(signal, dt, distance, curve.c0(), [&](double f) { return curve.phase_velocity(f); });
+  }
+
+  std::vector<double> dispersive_shift(const std::vector<double> &signal, double dt, double distance,
+                                       const DispersionCurve &curve)
+  {
+    // The speed whose delay is the phase velocity's less c0's; infinite (no
+    // delay) where c_p = c0, as at f = 0. The padding is sized by the slowest
+    // phase velocity's extra delay.
+    const double c0 = curve.c0();
+    const auto extra = [&](double f) {
+      const double slowness = 1.0 / curve.phase_velocity(f) - 1.0 / c0;
+      return slowness > 0 ? 1.0 / slowness : INFINITY;
+    };
+    return propagate_with(signal, dt, distance, extra(0.5 / dt),
+                          [&](double f) { return extra(f); });
   }
 
   std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,

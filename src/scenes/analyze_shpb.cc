@@ -3,9 +3,13 @@
 #include <kolsky/core/csv_table.h>
 #include <kolsky/core/input_error.h>
 #include <kolsky/scenes/analyze_shpb.h>
+#if KOLSKY_HAVE_DISPERSION_CORRECTION
+#include <kolsky/fem/dispersion.h>
+#endif
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 
 namespace kolsky::scenes
 {
@@ -61,6 +65,8 @@ namespace kolsky::scenes
                   "Bar cross-section area, m^2; 0: from the diameter and the cross section.");
       prm.declare("Cross section", "round", Selection("round|strip"),
                   "round: A = pi d^2/4 (a lab bar); strip: A = d t with t the specimen thickness (a 2D model).");
+      prm.declare("Poisson's ratio", "0.29", Double(0, 0.5),
+                  "Poisson's ratio of the bar, for its Pochhammer-Chree dispersion (Record/Dispersion correction).");
       prm.declare("Gauge distance", "", Anything(),
                   "Distance from " + gauge + ", m. Required: measure it on the bar.");
     }
@@ -69,6 +75,7 @@ namespace kolsky::scenes
     {
       analysis::BarProperties bar;
       double gauge_distance = 0;
+      double diameter = 0, poisson = 0;
     };
 
     BarInput parse_bar(const core::ParameterSet &prm, double specimen_thickness)
@@ -95,6 +102,8 @@ namespace kolsky::scenes
                   "Gauge distance", "expected the distance from the gauge to the specimen face in m, measured on this bar "
                                     "(it has no default)");
       b.gauge_distance = value;
+      b.diameter = d;
+      b.poisson = prm.get_double("Poisson's ratio");
       return b;
     }
 
@@ -124,6 +133,11 @@ namespace kolsky::scenes
           prm.declare("Smoothing", "0", Double(0),
                       "Width of a zero-phase smoothing of every channel, s: a centred moving average of that many "
                       "seconds run twice (a triangle, so no front moves); 0: none.");
+          prm.declare("Dispersion correction", "none", Selection("none|pochhammer-chree"),
+                      "pochhammer-chree: each wave is moved from its gauge to the specimen face by the phase "
+                      "velocity of the first longitudinal mode of a round bar (each bar's diameter, E, density and "
+                      "Poisson's ratio), beyond the shift by c0; the summary gives the uncorrected analysis beside "
+                      "it (dispersion.*). none: the shift by c0 alone.");
           prm.declare("Window end", "pulse", Selection("pulse|record"),
                       "pulse: the analysis ends when the last of the three waves is back at its baseline; record: "
                       "it runs until the record ends (into the bars' later reflections).");
@@ -185,6 +199,11 @@ namespace kolsky::scenes
           setup_.remove_baseline = prm.get("Baseline") == "pre-trigger";
           smoothing_ = prm.get_double("Smoothing");
           setup_.end_with_pulse = prm.get("Window end") == "pulse";
+          correct_dispersion_ = prm.get("Dispersion correction") == "pochhammer-chree";
+#if !KOLSKY_HAVE_DISPERSION_CORRECTION
+          prm.require(!correct_dispersion_, "Dispersion correction",
+                      "expected none: this build has no fem module, whose Pochhammer-Chree curve the correction uses");
+#endif
           {
             auto sub = prm.subsection("Incident channel");
             incident_channel_ = parse_channel(prm);
@@ -224,15 +243,15 @@ namespace kolsky::scenes
         }
         {
           auto bar = prm.subsection("Incident bar");
-          const BarInput b = parse_bar(prm, setup_.specimen_thickness);
-          setup_.incident_bar = b.bar;
-          setup_.gauge_a_to_specimen = b.gauge_distance;
+          bars_[0] = parse_bar(prm, setup_.specimen_thickness);
+          setup_.incident_bar = bars_[0].bar;
+          setup_.gauge_a_to_specimen = bars_[0].gauge_distance;
         }
         {
           auto bar = prm.subsection("Transmitted bar");
-          const BarInput b = parse_bar(prm, setup_.specimen_thickness);
-          setup_.transmitted_bar = b.bar;
-          setup_.gauge_b_to_specimen = b.gauge_distance;
+          bars_[1] = parse_bar(prm, setup_.specimen_thickness);
+          setup_.transmitted_bar = bars_[1].bar;
+          setup_.gauge_b_to_specimen = bars_[1].gauge_distance;
         }
         analysis::ThreeWaveParameters::parse(prm, setup_);
         rupture_ = analysis::GaugeRuptureParameters::parse(prm);
@@ -251,6 +270,8 @@ namespace kolsky::scenes
             throw core::InputError(file_ + ": " + e.what());
           }
         analysis::write_three_wave(result, context.results, context.summary);
+        if (correct_dispersion_)
+          compare_uncorrected(record, result, context.summary);
         if (!specimen_gauges_.empty())
           write_specimen_gauges(record, result, context);
         auto &S = context.summary;
@@ -322,8 +343,47 @@ namespace kolsky::scenes
       /// time column's mean step: the column is uniform within printed
       /// round-off (checked when it was read, so no row is missing), and the
       /// grid keeps the round-off from counting as non-uniform sampling.
+      /// The Pochhammer-Chree correction of each wave, each bar its own
+      /// curve; the analysis without it, beside it in the summary.
+      void install_dispersion_correction()
+      {
+#if KOLSKY_HAVE_DISPERSION_CORRECTION
+        std::vector<std::shared_ptr<fem::DispersionCurve>> curves;
+        for (const BarInput &b : bars_)
+          curves.push_back(std::make_shared<fem::DispersionCurve>(fem::DispersionRelation::pochhammer_chree,
+                                                                  b.bar.youngs_modulus, b.bar.density, b.poisson,
+                                                                  0.5 * b.diameter));
+        setup_.dispersion = [curves](const std::vector<double> &wave, double dt, double distance, bool incident) {
+          return fem::dispersive_shift(wave, dt, distance, *curves[incident ? 0 : 1]);
+        };
+#endif
+      }
+
+      void compare_uncorrected(const analysis::GaugeRecord &record, const analysis::ThreeWaveResult &corrected,
+                               io::Summary &S) const
+      {
+        analysis::ThreeWaveSetup plain = setup_;
+        plain.dispersion = nullptr;
+        const auto r = analysis::analyse_three_waves(record, plain);
+        const bool cylinder = setup_.specimen == analysis::SpecimenShape::cylinder;
+        const auto stress = [&](const analysis::ThreeWaveResult &w) {
+          return cylinder ? w.compression.peak_stress[2] : w.dynamic_tensile_strength;
+        };
+        S.set("dispersion.correction", "Pochhammer-Chree phase velocity of each bar, gauge to specimen face");
+        S.set("dispersion.uncorrected.peak_stress_Pa", stress(r));
+        S.set("dispersion.uncorrected.peak_force_incident_face_N", r.peak_force_incident_face);
+        S.set("dispersion.uncorrected.peak_force_transmitted_face_N", r.peak_force_transmitted_face);
+        S.set("dispersion.uncorrected.time_of_peak_s", r.time_of_peak);
+        S.set("dispersion.uncorrected.equilibrium_window_s", std::vector<double>{r.eta_window_start, r.eta_window_end});
+        S.set("dispersion.peak_stress_change", (stress(corrected) - stress(r)) / stress(r));
+        if (cylinder)
+          S.set("dispersion.uncorrected.strain_rate_per_s", r.compression.mean_strain_rate[2]);
+      }
+
       analysis::GaugeRecord read_record()
       {
+        if (correct_dispersion_ && !setup_.dispersion)
+          install_dispersion_correction();
         const auto &t = table_.columns[time_];
         const double step = (t.back() - t.front()) / double(t.size() - 1);
         dt_ = step * time_scale_;
@@ -370,6 +430,8 @@ namespace kolsky::scenes
         std::cout << " after the front reached the face" << std::endl;
       }
 
+      bool correct_dispersion_ = false;
+      BarInput bars_[2];
       std::string file_, shape_;
       core::CsvTable table_;
       std::size_t time_ = 0;

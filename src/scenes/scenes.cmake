@@ -1,5 +1,10 @@
 # Each scene: kolsky_scene(NAME <name> SOURCES <files> MODULES <modules it uses>)
 kolsky_scene(NAME analyze_shpb SOURCES analyze_shpb.cc MODULES analysis)
+# analyze_shpb corrects dispersion with fem's Pochhammer-Chree curve when fem is built.
+if(analyze_shpb IN_LIST KOLSKY_SCENES AND TARGET kolsky_fem)
+  list(APPEND scene_modules kolsky_fem)
+  list(APPEND scene_definitions KOLSKY_HAVE_DISPERSION_CORRECTION=1)
+endif()
 kolsky_scene(NAME bar_wave SOURCES bar_wave.cc snapshots.cc bar_choice.cc time_loop.cc progress.cc parameter_blocks.cc MODULES fem)
 # bar_wave offers the particle bar (Bar/Model = particles) when dem is built.
 if(bar_wave IN_LIST KOLSKY_SCENES AND TARGET kolsky_dem)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,14 @@ namespace kolsky::analysis
     /// simulation, the end of the specimen phase; infinite for a lab record).
     /// Waves that left the faces later are not analysed.
     double specimen_present_until = INFINITY;
+    /// Optional dispersion correction: a wave on the face's clock (already
+    /// shifted by its distance over c0) moved by the dispersion of `distance`
+    /// of bar (positive forward): the incident wave is carried +L_A to the
+    /// face, the reflected one -L_A and the transmitted one -L_B back to it.
+    /// Empty: the waves are shifted by c0 alone.
+    std::function<std::vector<double>(const std::vector<double> &wave, double dt, double distance,
+                                      bool incident_bar)>
+      dispersion;
   };
 
   /// The three-wave analysis of doc/model.md 4: waves shifted to the specimen

@@ -65,6 +65,15 @@ namespace kolsky::fem
   /// nothing wraps around within the returned samples (as many as the input).
   std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
                                 const DispersionCurve &curve);
+  /// The dispersive part of propagate: the signal carried a distance x
+  /// (negative: back towards where it came from) relative to a wave at c0,
+  /// s_x = IFFT[FFT[s] e^{-i omega x (1/c_p(omega) - 1/c0)}]. A three-wave
+  /// analysis shifts each wave by its distance over c0 already; this moves
+  /// each frequency by what its slower phase velocity adds, so that a wave
+  /// recorded at a gauge becomes the wave at the specimen face (x forward for
+  /// the incident wave, backward for the reflected and transmitted ones).
+  std::vector<double> dispersive_shift(const std::vector<double> &signal, double dt, double distance,
+                                       const DispersionCurve &curve);
   /// The same for any phase velocity c_p(f) (f in Hz, c_p in m/s).
   std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
                                 const std::function<double(double)> &phase_velocity);

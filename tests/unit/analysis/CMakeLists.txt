@@ -1,1 +1,2 @@
 kolsky_unit_test(NAME test_analysis SOURCES three_wave_test.cc equilibrium_test.cc fits_test.cc rate_study_test.cc failure_stages_test.cc crack_pattern_test.cc disc_elasticity_test.cc specimen_gauges_test.cc particle_damage_test.cc calibration_test.cc lab_record_test.cc DEPENDS kolsky_analysis)
+kolsky_unit_test(NAME test_analysis_dispersion SOURCES three_wave_dispersion_test.cc DEPENDS kolsky_analysis kolsky_fem)

@@ -195,3 +195,45 @@ TEST(Dispersion, FftPropagationIsAShiftWithoutDispersion)
   for (unsigned i = 100; i < s.size(); ++i)
     EXPECT_NEAR(out[i], s[i - 100], 1e-9);
 }
+
+TEST(Dispersion, TheDispersiveShiftUndoesAPochhammerChreePropagation)
+{
+  // A 20 mm bar and a pulse with a 6 us rise: f a / c0 reaches 0.2, where
+  // c_p is a few per cent below c0, so 1 m of bar delays its high
+  // frequencies by microseconds and rings behind the front.
+  const double a = 0.01, c0 = std::sqrt(E / rho), L = 1.0;
+  const DispersionCurve pc(DispersionRelation::pochhammer_chree, E, rho, nu, a);
+  const std::size_t shift = 2000;
+  const double dt = L / c0 / double(shift); // L / c0 is a whole number of samples
+  std::vector<double> face(6000, 0.0);
+  for (std::size_t i = 0; i < face.size(); ++i)
+    {
+      const double t = double(i) * dt - 20e-6;
+      face[i] = t > 0 && t < 60e-6 ? std::pow(std::sin(M_PI * std::min({t, 60e-6 - t, 6e-6}) / 12e-6), 2) : 0.0;
+    }
+  // At a gauge L downstream: propagated with the full phase velocity, then
+  // put back on the face's clock by L / c0, as the three-wave analysis does.
+  const auto far = propagate(face, dt, L, pc);
+  std::vector<double> gauge(face.size(), 0.0);
+  for (std::size_t i = 0; i + shift < far.size(); ++i)
+    gauge[i] = far[i + shift];
+  const auto corrected = dispersive_shift(gauge, dt, -L, pc);
+  double raw = 0, fixed = 0;
+  for (std::size_t i = 0; i + shift < face.size(); ++i)
+    {
+      raw = std::max(raw, std::abs(gauge[i] - face[i]));
+      fixed = std::max(fixed, std::abs(corrected[i] - face[i]));
+    }
+  // Uncorrected, the front's rise and ringing differ from the face signal
+  // by tens of per cent of the plateau; corrected, by what the truncation of
+  // the record at the gauge leaves (the ringing that arrives after the
+  // window): within 1 %.
+  EXPECT_GT(raw, 0.1) << raw;
+  EXPECT_LT(fixed, 0.01) << fixed;
+  // Forward: the face signal carried to a gauge L away is the gauge's.
+  const auto forward = dispersive_shift(face, dt, L, pc);
+  double worst = 0;
+  for (std::size_t i = 0; i + shift < face.size(); ++i)
+    worst = std::max(worst, std::abs(forward[i] - gauge[i]));
+  EXPECT_LT(worst, 1e-6) << worst;
+}
