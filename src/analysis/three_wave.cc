@@ -561,10 +561,11 @@ namespace kolsky::analysis
       c.rate_window_end = plateau.empty() ? std::nan("") : r.time[plateau.back()];
       for (int k = 0; k < 3; ++k)
         {
-          double sum = 0;
+          double sum = 0, stress = 0;
           for (const std::size_t i : plateau)
-            sum += c.strain_rate[k][i];
+            sum += c.strain_rate[k][i], stress += c.stress[k][i];
           c.mean_strain_rate[k] = plateau.empty() ? std::nan("") : sum / double(plateau.size());
+          c.plateau_stress[k] = plateau.empty() ? std::nan("") : stress / double(plateau.size());
         }
       std::size_t i10 = 0;
       while (i10 < ip && c.stress[2][i10] < 0.1 * c.peak_stress[2])
@@ -598,6 +599,16 @@ namespace kolsky::analysis
     shift_waves_to_the_faces(record, setup, dt, front, r);
     if (setup.end_with_pulse)
       end_with_the_pulse(setup, r);
+    // (A simulation's window ends with its specimen phase by design.)
+    if (std::isinf(setup.specimen_present_until) && r.time.back() + double(setup.front_hold) * dt < r.incident_duration)
+      {
+        std::ostringstream cut;
+        cut.precision(4);
+        cut << "the analysed window ends " << r.time.back() * 1e6 << " us after the front, before the incident pulse "
+            << "(" << r.incident_duration * 1e6 << " us) is over: the record ends before the reflected or "
+            << "transmitted wave does; a longer record";
+        r.warning = r.warning.empty() ? cut.str() : r.warning + "; " + cut.str();
+      }
     const std::size_t ip = measure_peak_and_rates(setup, r);
     find_equilibrium_windows(setup, ip, r);
     r.peak_force_incident_face = *std::max_element(r.force_incident_face.begin(), r.force_incident_face.end());

@@ -116,6 +116,10 @@ namespace kolsky::analysis
       S.set("strain_rate_per_s", c.mean_strain_rate[2]);
       S.set("strain_rate_source", "3-wave: (c_A (eps_r - eps_i) + c_B eps_t) / L, the mean over " + c.rate_window);
       S.set("strain_rate_window_s", std::vector<double>{c.rate_window_start, c.rate_window_end});
+      S.set("plateau_stress_Pa", c.plateau_stress[2]);
+      S.set("plateau_stress_source", "3-wave stress, the mean over the strain rate's window (strain_rate_window_s): "
+                                     "a flowing specimen's flow stress, which the noise does not raise as it "
+                                     "raises the peak");
       S.set("strain_at_peak_stress", c.strain_at_peak[2]);
       S.set("final_strain", c.final_strain[2]);
       S.set("strain_source", "the time integral of the strain rate from the front's arrival at the face "
@@ -128,6 +132,7 @@ namespace kolsky::analysis
           const std::string key = std::string("three_wave.") + form[k] + ".";
           S.set(key + "peak_stress_Pa", c.peak_stress[k]);
           S.set(key + "strain_rate_per_s", c.mean_strain_rate[k]);
+          S.set(key + "plateau_stress_Pa", c.plateau_stress[k]);
           S.set(key + "strain_at_peak_stress", c.strain_at_peak[k]);
           S.set(key + "final_strain", c.final_strain[k]);
         }

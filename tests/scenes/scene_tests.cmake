@@ -1,6 +1,7 @@
 # One line a scene test: kolsky_scene_test(NAME <test> SCENE <scene>)
 kolsky_scene_test(NAME analyze_shpb_synthetic SCENE analyze_shpb)
 kolsky_scene_test(NAME analyze_shpb_lab SCENE analyze_shpb)
+kolsky_scene_test(NAME analyze_shpb_cylinder SCENE analyze_shpb PRM ${CMAKE_SOURCE_DIR}/examples/lab-record/lab-record.prm)
 kolsky_scene_test(NAME analyze_shpb_lab_dispersion SCENE analyze_shpb PRM ${CMAKE_CURRENT_SOURCE_DIR}/analyze_shpb_lab.prm)
 kolsky_scene_test(NAME dem_lattice_compression SCENE dem_lattice)
 kolsky_scene_test(NAME dem_lattice_tension SCENE dem_lattice)

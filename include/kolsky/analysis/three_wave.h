@@ -158,6 +158,9 @@ namespace kolsky::analysis
       std::vector<double> stress[3];      // Pa
       double peak_stress[3] = {0, 0, 0};
       double mean_strain_rate[3] = {0, 0, 0}; // over rate_window
+      /// The mean stress over rate_window, Pa: a flowing specimen's flow
+      /// stress, which noise does not raise as it raises the peak.
+      double plateau_stress[3] = {0, 0, 0};
       double strain_at_peak[3] = {0, 0, 0};   // of each form's own stress peak
       double final_strain[3] = {0, 0, 0};     // at the end of the analysed window
       double rate_window_start = 0, rate_window_end = 0; // s

@@ -402,6 +402,7 @@ TEST(ThreeWave, ACylinderOfKnownModulusAndFlowStress)
     {
       EXPECT_NEAR(c.peak_stress[k], s.sy, 2e-3 * s.sy) << k;
       EXPECT_NEAR(c.mean_strain_rate[k], s.plateau_rate, 0.01 * s.plateau_rate) << k;
+      EXPECT_NEAR(c.plateau_stress[k], s.sy, 2e-3 * s.sy) << k;
     }
   // The plateau rate 2 c (1e-3 - sy A_s / (E A_b)) / L = 1332 /s.
   EXPECT_NEAR(s.plateau_rate, 1332, 5);
