@@ -608,6 +608,47 @@ def waves(run, page):
     page.figure(fig, 'waves.png', 'The three waves at the specimen faces (/series/three_wave).')
 
 
+def face_forces(run, page):
+    three = run.series('three_wave')
+    if three is None:
+        return
+    fig, ax = plt.subplots(figsize=(8, 3.8))
+    ax.plot(three['time'] * US, three['force_incident_face'] / 1e3, label='P1 (incident face)')
+    ax.plot(three['time'] * US, three['force_transmitted_face'] / 1e3, label='P2 (transmitted face)')
+    window = run.summary.get('equilibrium_window_s')
+    window = [number(w) for w in window] if isinstance(window, list) and len(window) == 2 else [None]
+    if None not in window:
+        ax.axvspan(window[0] * US, window[1] * US, color='0.9', label='equilibrium window')
+    ax.set_xlabel('time from the incident front at the specimen (us)')
+    ax.set_ylabel('force (kN), compression positive')
+    ax.legend(fontsize=8)
+    page.figure(fig, 'forces.png', 'The faces\' forces P1 and P2 and the equilibrium window around the stress peak '
+                                   '(/series/three_wave, summary equilibrium_window_s).')
+
+
+def specimen_curve(run, page):
+    """A cylinder's stress-strain curves by the 1-, 2- and 3-wave relations,
+    or a disc's stress over time."""
+    three = run.series('three_wave')
+    if three is None:
+        return
+    fig, ax = plt.subplots(figsize=(8, 3.8))
+    if 'stress_3wave' in three:
+        for form, label in (('1wave', '1-wave'), ('2wave', '2-wave'), ('3wave', '3-wave')):
+            ax.plot(three['strain_' + form], three['stress_' + form] / 1e6, label=label)
+        ax.set_xlabel('engineering strain, compression positive')
+        ax.set_ylabel('stress (MPa)')
+        ax.legend(fontsize=8)
+        page.figure(fig, 'stress_strain.png', 'The cylinder\'s stress against its strain by the 1-, 2- and 3-wave '
+                                              'relations (/series/three_wave/stress_*, strain_*).')
+    else:
+        ax.plot(three['time'] * US, three['tensile_stress'] / 1e6, 'k')
+        ax.set_xlabel('time from the incident front at the specimen (us)')
+        ax.set_ylabel('tensile stress at the centre (MPa)')
+        page.figure(fig, 'stress_time.png', 'The disc\'s tensile stress at its centre from the three-wave forces '
+                                            '(/series/three_wave/tensile_stress).')
+
+
 def bar_gauges(run, page):
     gauges = sorted(k[len('gauge_'):] for k in run.h5.get('/series', {}).keys() if k.startswith('gauge_'))
     if not gauges:
@@ -635,6 +676,10 @@ def run_report(run, page):
     if run.scene == 'bar_wave':
         bar_gauges(run, page)
         energies(run, page)
+    elif run.scene == 'analyze_shpb':
+        waves(run, page)
+        face_forces(run, page)
+        specimen_curve(run, page)
     else:
         stress_and_cracks(run, page)
         waves(run, page)

@@ -36,3 +36,12 @@ if(shpb IN_LIST KOLSKY_SCENES AND bar_wave IN_LIST KOLSKY_SCENES)
             ${CMAKE_SOURCE_DIR}/tools/kolsky_report.py ${CMAKE_CURRENT_BINARY_DIR}/report)
   set_tests_properties(scene.report_of_a_run_and_of_sweeps PROPERTIES TIMEOUT 600)
 endif()
+# kolsky report on analyze-shpb results: the waves, the faces' forces, and a
+# cylinder's stress-strain curves or a disc's stress over time.
+if(analyze_shpb IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.report_of_analyze_shpb
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report_analyze_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_SOURCE_DIR}/examples/lab-record/lab-record.prm ${CMAKE_CURRENT_SOURCE_DIR}/analyze_shpb_lab.prm
+            ${CMAKE_CURRENT_BINARY_DIR}/report_analyze)
+  set_tests_properties(scene.report_of_analyze_shpb PROPERTIES TIMEOUT 300)
+endif()
