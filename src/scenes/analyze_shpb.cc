@@ -253,6 +253,12 @@ namespace kolsky::scenes
           setup_.transmitted_bar = bars_[1].bar;
           setup_.gauge_b_to_specimen = bars_[1].gauge_distance;
         }
+        if (setup_.specimen == analysis::SpecimenShape::cylinder)
+          {
+            auto record = prm.subsection("Record");
+            prm.require(specimen_gauges_.empty(), "Specimen gauge columns",
+                        "expected none for a cylinder: the rupture of gauges across the loading axis is a disc's");
+          }
         analysis::ThreeWaveParameters::parse(prm, setup_);
         rupture_ = analysis::GaugeRuptureParameters::parse(prm);
       }
