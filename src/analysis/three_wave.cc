@@ -347,6 +347,20 @@ namespace kolsky::analysis
       r.incident_peak = peak_in;
       r.incident_duration = record.time[std::min(pulse_end, n - 1)] - record.time[foot];
       r.gauge_b_front_time = crossing_b < n ? record.time[foot_of(y, noise_b, crossing_b, peak_tr)] : std::nan("");
+      // No wave reaches gauge B before (L_A + L_B) / c0 after the incident
+      // front: an earlier transmitted front means the distances or speeds
+      // are wrong (the margin allows for the toes' detection).
+      const double expected_b = record.time[foot] + travel_a + travel_b;
+      const double margin = std::max(0.02 * (travel_a + travel_b), 3.0 * double(hold) * dt);
+      if (r.gauge_b_front_time < expected_b - margin)
+        {
+          std::ostringstream early;
+          early.precision(4);
+          early << "the transmitted front reaches gauge B " << (expected_b - r.gauge_b_front_time) * 1e6
+                << " us before (L_A + L_B) / c0 after the incident front allows: check the gauge distances and "
+                   "the bars' wave speeds";
+          r.warning = early.str();
+        }
       return {record.time[foot], peak_in, noise_a.baseline};
     }
 
@@ -418,9 +432,13 @@ namespace kolsky::analysis
       r.waves_overlap =
         std::abs(sample(record.incident, t0, dt, t_front + separation - dt) - front.baseline) > 0.02 * front.peak;
       if (r.waves_overlap)
-        r.warning = "the incident wave has not ended when its reflection reaches gauge A: the waves overlap, so the "
-                    "reflected wave, P1 and the stress made from them are wrong by the overlap; use a longer bar or "
-                    "a shorter pulse";
+        {
+          const std::string overlap =
+            "the incident wave has not ended when its reflection reaches gauge A: the waves overlap, so the "
+            "reflected wave, P1 and the stress made from them are wrong by the overlap; use a longer bar or a "
+            "shorter pulse";
+          r.warning = r.warning.empty() ? overlap : r.warning + "; " + overlap;
+        }
     }
 
     /// Cuts the faces' series where the last of the three waves is back

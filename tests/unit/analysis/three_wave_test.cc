@@ -432,3 +432,16 @@ TEST(ThreeWave, AFlattenedDiscTakesHondrosCentreStress)
   EXPECT_NEAR(b.dynamic_tensile_strength / a.dynamic_tensile_strength,
               (std::sin(2 * alpha) - alpha) / std::sin(alpha), 1e-5);
 }
+
+TEST(ThreeWave, WarnsWhenTheTransmittedFrontComesTooEarly)
+{
+  // Gauge B told 0.2 m farther than it is: the transmitted front then comes
+  // 0.2 m / c0 - 10 us (the specimen's delay) = 28.5 us before the distances
+  // allow.
+  Synthetic s;
+  s.build();
+  EXPECT_EQ(analyse_three_waves(s.record, s.setup).warning.find("transmitted front"), std::string::npos);
+  s.setup.gauge_b_to_specimen += 0.2;
+  const auto r = analyse_three_waves(s.record, s.setup);
+  EXPECT_NE(r.warning.find("the transmitted front reaches gauge B 28."), std::string::npos) << r.warning;
+}
