@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,23 +36,53 @@ namespace kolsky::analysis
     std::vector<double> transmitted; // strain at gauge B on the transmitted bar
   };
 
+  /// The specimen between the bars: what the faces' forces and velocities
+  /// measure of it.
+  enum class SpecimenShape
+  {
+    disc,           ///< Brazilian disc: sigma = 2 P / (pi D t) at the centre
+    flattened_disc, ///< a disc with flats over the loading angle 2 alpha: Hondros' centre stress
+    cylinder        ///< a cylinder in compression: strain rate, strain and stress along its axis
+  };
+
   struct ThreeWaveSetup
   {
+    SpecimenShape specimen = SpecimenShape::disc;
+    double flattening_deg = 0;   // loading angle 2 alpha of a flattened disc's flats, degrees
+    double specimen_length = 0;  // m, a cylinder's length along the bars' axis
     BarProperties incident_bar, transmitted_bar;
     double gauge_a_to_specimen = 0.75; // m, from gauge A to the incident bar's specimen face
     double gauge_b_to_specimen = 0.375; // m, from the transmitted bar's specimen face to gauge B
     double specimen_diameter = 0.05;    // m
     double specimen_thickness = 0.015;  // m (out-of-plane thickness t)
     double static_modulus = 42.3e9;     // Pa, E_s for the strain rate
-    /// The incident front is where |strain| first exceeds this fraction of the
-    /// incident peak, or five noise deviations of the pre-trigger record,
-    /// whichever is larger.
+    /// The incident front is where |strain - baseline| first exceeds this
+    /// fraction of the incident peak, or noise_multiple deviations of the
+    /// pre-trigger noise, whichever is larger, for front_hold samples in a
+    /// row (a spike is shorter), stepped back to the pulse's foot.
     double start_fraction = 0.005;
+    double noise_multiple = 5;
+    unsigned front_hold = 5;
+    /// Subtract each channel's pre-trigger mean (a bridge's offset) before
+    /// the analysis.
+    bool remove_baseline = false;
+    /// End the analysed window when the last of the three waves has returned
+    /// to its baseline, so that statistics do not run into the reflections
+    /// that follow the pulse (false: until the record or the specimen ends).
+    bool end_with_pulse = false;
     double equilibrium_tolerance = 0.05; // |eta| and |xi| limits of the windows
     /// Record time until which the specimen sits between the bars, s (in a
     /// simulation, the end of the specimen phase; infinite for a lab record).
     /// Waves that left the faces later are not analysed.
     double specimen_present_until = INFINITY;
+    /// Optional dispersion correction: a wave on the face's clock (already
+    /// shifted by its distance over c0) moved by the dispersion of `distance`
+    /// of bar (positive forward): the incident wave is carried +L_A to the
+    /// face, the reflected one -L_A and the transmitted one -L_B back to it.
+    /// Empty: the waves are shifted by c0 alone.
+    std::function<std::vector<double>(const std::vector<double> &wave, double dt, double distance,
+                                      bool incident_bar)>
+      dispersion;
   };
 
   /// The three-wave analysis of doc/model.md 4: waves shifted to the specimen
@@ -64,11 +95,31 @@ namespace kolsky::analysis
     std::vector<double> incident, reflected, transmitted; // strains at the faces
     std::vector<double> force_incident_face;    // P1 = -E A (eps_in + eps_re), N
     std::vector<double> force_transmitted_face; // P2 = -E A eps_tr, N
-    std::vector<double> tensile_stress;         // sigma = 2P/(pi D t), P = (P1+P2)/2, Pa
+    /// The specimen's stress from P = (P1+P2)/2: a disc's tensile stress at
+    /// the centre (2P/(pi D t), times Hondros' factor when flattened), a
+    /// cylinder's compressive stress P / (pi D^2 / 4), Pa.
+    std::vector<double> tensile_stress;
     std::vector<double> eta;                    // 2 (P1-P2)/(P1+P2)
     std::vector<double> xi;                     // (1/2)(s1-s2)/(s1+s2) = eta/4
 
     double gauge_a_front_time = 0;   // s, incident front at gauge A (record time)
+    /// How the fronts were found (FrontDetection of three_wave.cc): the
+    /// baselines and noise deviations of the two channels, from the
+    /// pre-trigger (the samples before the incident pulse's foot) or, when
+    /// there are fewer than minimum_pretrigger_samples of it, robustly from
+    /// the whole record (median, and the MAD of the sample-to-sample
+    /// differences over sqrt 2).
+    std::string front_method;
+    std::size_t pretrigger_samples = 0;
+    double incident_baseline = 0, transmitted_baseline = 0; // strain, subtracted when remove_baseline
+    double incident_noise = 0, transmitted_noise = 0;       // strain, one standard deviation
+    double front_threshold = 0;                             // strain above the baseline
+    double incident_peak = 0;        // |strain| of the incident pulse at gauge A, baseline removed
+    double incident_duration = 0;    // s, from the foot until it is back within the threshold
+    /// s, record time at gauge B where the transmitted wave first holds above
+    /// its own threshold (NaN when it never does): later than the incident
+    /// front plus (L_A + L_B) / c0 by the specimen's transit.
+    double gauge_b_front_time = 0;
     double incident_impedance = 0, transmitted_impedance = 0; // rho c A of the bars, kg/s
     double dynamic_tensile_strength = 0; // Pa, peak of sigma
     double time_of_peak = 0;         // s
@@ -94,6 +145,33 @@ namespace kolsky::analysis
     /// the failure, in the unloading).
     double eta_longest_start = 0, eta_longest_end = 0; // s
     double xi_longest_start = 0, xi_longest_end = 0;   // s
+    /// A cylinder's response, compression positive; index 0, 1, 2 for the
+    /// 1-wave (the reflected wave alone: rate 2 c_A eps_r / L, identical bars
+    /// in equilibrium; stress P2 / A_s), 2-wave (incident and transmitted, the
+    /// reflected wave from force equilibrium; stress P1 / A_s) and 3-wave
+    /// ((c_A (eps_r - eps_i) + c_B eps_t) / L; stress (P1 + P2) / (2 A_s))
+    /// analyses. Empty for a disc.
+    struct Compression
+    {
+      std::vector<double> strain_rate[3]; // 1/s
+      std::vector<double> strain[3];      // engineering strain, the time integral of the rate
+      std::vector<double> stress[3];      // Pa
+      double peak_stress[3] = {0, 0, 0};
+      double mean_strain_rate[3] = {0, 0, 0}; // over rate_window
+      /// The mean stress over rate_window, Pa: a flowing specimen's flow
+      /// stress, which noise does not raise as it raises the peak.
+      double plateau_stress[3] = {0, 0, 0};
+      double strain_at_peak[3] = {0, 0, 0};   // of each form's own stress peak
+      double final_strain[3] = {0, 0, 0};     // at the end of the analysed window
+      double rate_window_start = 0, rate_window_end = 0; // s
+      std::string rate_window; // where the mean rates come from
+      /// Slope of the 3-wave stress over strain while it loads from 10 % to
+      /// 50 % of its peak, Pa (NaN with fewer than three samples there).
+      double modulus_fit = 0;
+    } compression;
+    SpecimenShape specimen = SpecimenShape::disc;
+    double peak_force_incident_face = 0, peak_force_transmitted_face = 0, peak_force_mean = 0; // N
+    double eta_at_peak = 0; // eta at the stress peak
     /// Non-empty when the incident and reflected waves overlap at gauge A (the
     /// separation by windows is then only approximate) or the stress still
     /// rises at the end of the record.
@@ -106,6 +184,9 @@ namespace kolsky::analysis
 
   /// The fewest samples a record may hold.
   constexpr std::size_t minimum_record_samples = 8;
+  /// The fewest pre-trigger samples whose mean and deviation are taken as the
+  /// baseline and noise; a shorter pre-trigger gives the robust estimates.
+  constexpr std::size_t minimum_pretrigger_samples = 16;
 
   /// Throws std::invalid_argument with a sentence when the record cannot be
   /// analysed (sizes differ, non-uniform sampling, no pulse found).
