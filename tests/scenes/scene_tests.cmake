@@ -45,3 +45,12 @@ if(analyze_shpb IN_LIST KOLSKY_SCENES)
             ${CMAKE_CURRENT_BINARY_DIR}/report_analyze)
   set_tests_properties(scene.report_of_analyze_shpb PROPERTIES TIMEOUT 300)
 endif()
+# The dispersion correction of analyze-shpb against the axisymmetric FE bar
+# (not the propagator it inverts): one surface gauge's signal carried 0.4 m
+# to a second's (dispersion_fe_check_test.py).
+if(analyze_shpb IN_LIST KOLSKY_SCENES AND bar_wave IN_LIST KOLSKY_SCENES)
+  add_test(NAME scene.dispersion_correction_against_the_axisymmetric_bar
+    COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dispersion_fe_check_test.py $<TARGET_FILE:kolsky>
+            ${CMAKE_CURRENT_SOURCE_DIR}/dispersion_fe_check.prm ${CMAKE_CURRENT_BINARY_DIR}/dispersion_fe_check)
+  set_tests_properties(scene.dispersion_correction_against_the_axisymmetric_bar PROPERTIES TIMEOUT 120)
+endif()
