@@ -429,8 +429,13 @@ namespace kolsky::analysis
           r.eta.push_back(sum != 0 ? 2 * (p1 - p2) / sum : std::nan(""));
           r.xi.push_back(r.eta.back() / 4);
         }
-      r.waves_overlap =
-        std::abs(sample(record.incident, t0, dt, t_front + separation - dt) - front.baseline) > 0.02 * front.peak;
+      // Only an incident wave that has not come back within its threshold
+      // before the reflection's window overlaps it: what else sits there is
+      // the reflected wave's own early part (a round bar's dispersion spreads
+      // it ahead of the c0 arrival), which the window's lead takes in.
+      const bool incident_ended = r.incident_duration < separation - 0.5 * dt;
+      r.waves_overlap = !incident_ended && std::abs(sample(record.incident, t0, dt, t_front + separation - dt) -
+                                                    front.baseline) > 0.02 * front.peak;
       if (r.waves_overlap)
         {
           const std::string overlap =

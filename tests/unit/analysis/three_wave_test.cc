@@ -148,6 +148,16 @@ TEST(ThreeWave, FlagsOverlappingWavesAndBadRecords)
   Synthetic fits; // the 120 us pulse ends well before its reflection returns
   fits.build();
   EXPECT_FALSE(analyse_three_waves(fits.record, fits.setup).waves_overlap);
+  // The reflected wave already under way when its window opens (here 14 us
+  // before, as if gauge A were 5 % nearer the face than the setup says; a
+  // dispersed reflection's early part does the same): the record there holds
+  // 13 % of the peak, but the incident wave is over, so nothing overlaps it.
+  Synthetic early = fits;
+  early.setup.gauge_a_to_specimen *= 1.05;
+  const auto e = analyse_three_waves(early.record, early.setup);
+  EXPECT_LT(e.incident_duration, 2 * early.setup.gauge_a_to_specimen / early.setup.incident_bar.wave_speed());
+  EXPECT_FALSE(e.waves_overlap);
+  EXPECT_EQ(e.warning.find("has not ended"), std::string::npos) << e.warning;
   GaugeRecord flat{{0, 1, 2, 3, 4, 5, 6, 7, 8}, std::vector<double>(9, 0.0), std::vector<double>(9, 0.0)};
   EXPECT_THROW(analyse_three_waves(flat, s.setup), std::invalid_argument);
   GaugeRecord uneven = s.record;
