@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """The lab-record example: analyses record.csv (make_record.py) with
-lab-record.prm, compares the analysis with the values the record was built
-from (truth.json) and draws the waves, the forces and the stress-strain
-curve.
+lab-record.prm, with the Pochhammer-Chree dispersion correction (as the file
+sets it) and without it, compares both with the values the record was built
+from (truth.json, face_waves.csv) and draws the waves, the forces and the
+stress-strain curve of the corrected analysis.
 
-usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER] [--dispersion]
+usage: /usr/bin/python3 run.py [--kolsky PATH] [--out FOLDER]
 
-Writes FOLDER/compare.md (the table README.md shows) and FOLDER/lab-record.png
-(when matplotlib and h5py are there); the analysis itself is in
-FOLDER/analysis. --dispersion turns the Pochhammer-Chree correction on.
+Writes FOLDER/compare.md (the tables README.md shows) and
+FOLDER/lab-record.png (when matplotlib and h5py are there); the analyses
+themselves are in FOLDER/analysis and FOLDER/analysis-uncorrected.
 """
 import argparse
 import json
@@ -41,32 +42,71 @@ def lookup(summary, key):
     return node
 
 
+def face_errors(folder, summary, built_front):
+    """Relative L2 of the analysis's face waves and 3-wave stress against
+    those make_record.py built, over the analysed window, on the built
+    waves' clock (the analysis's time 0 is its incident front, which it
+    finds a little off the built one); None without h5py."""
+    try:
+        import h5py
+        import numpy as np
+    except ImportError:
+        return None
+    with h5py.File(os.path.join(folder, 'run.h5'), 'r') as f:
+        s = {name: f['series/three_wave/' + name][:] for name in f['series/three_wave']}
+    truth = np.genfromtxt(os.path.join(HERE, 'face_waves.csv'), delimiter=',', skip_header=2)
+    t = truth[:, 0] * 1e-6
+    lag = summary['three_wave']['incident_front_at_gauge_A_s'] - built_front
+    errors = {}
+    for name, column in (('incident_strain', 1), ('reflected_strain', 2), ('transmitted_strain', 3),
+                         ('stress_3wave', 4)):
+        built = np.interp(s['time'] + lag, t, truth[:, column])
+        errors[name] = float(np.linalg.norm(s[name] - built) / np.linalg.norm(built))
+    return errors
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--kolsky')
     parser.add_argument('--out', default=os.path.join(HERE, 'output'))
-    parser.add_argument('--dispersion', action='store_true')
     args = parser.parse_args()
     kolsky = find_kolsky(args.kolsky)
-    folder = os.path.join(args.out, 'analysis')
-    overrides = ['Record/Dispersion correction=pochhammer-chree'] if args.dispersion else []
-    run_kolsky(kolsky, os.path.join(HERE, 'lab-record.prm'), folder, overrides)
-    with open(os.path.join(folder, 'summary.json')) as f:
-        summary = json.load(f)
+    folders = {'corrected': os.path.join(args.out, 'analysis'),
+               'uncorrected': os.path.join(args.out, 'analysis-uncorrected')}
+    summaries = {}
+    for which, folder in folders.items():
+        overrides = ['Record/Dispersion correction=none'] if which == 'uncorrected' else []
+        run_kolsky(kolsky, os.path.join(HERE, 'lab-record.prm'), folder, overrides)
+        with open(os.path.join(folder, 'summary.json')) as f:
+            summaries[which] = json.load(f)
     with open(os.path.join(HERE, 'truth.json')) as f:
         truth = json.load(f)
-    lines = ['| quantity | built from | analysed | difference |', '| --- | --- | --- | --- |']
+    lines = ['| quantity | built from | corrected | difference | uncorrected | difference |',
+             '| --- | --- | --- | --- | --- | --- |']
     for key, true_key, what, scale, unit in ROWS:
-        value, expected = lookup(summary, key), truth[true_key]
-        lines.append('| %s | %.5g %s | %.5g %s | %+.2f %% |' % (what, expected * scale, unit, value * scale, unit,
-                                                            100 * (value - expected) / abs(expected)))
+        expected = truth[true_key]
+        cells = []
+        for which in ('corrected', 'uncorrected'):
+            value = lookup(summaries[which], key)
+            difference = ('%+.2f us' % ((value - expected) * 1e6) if unit == 'us' else
+                          '%+.2f %%' % (100 * (value - expected) / abs(expected)))
+            cells.append('%.5g %s | %s' % (value * scale, unit, difference))
+        lines.append('| %s | %.5g %s | %s |' % (what, expected * scale, unit, ' | '.join(cells)))
+    errors = {which: face_errors(folder, summaries[which], truth['incident_front_at_gauge_A_s'])
+              for which, folder in folders.items()}
+    if errors['corrected']:
+        lines += ['', '| relative L2 against the built face series | corrected | uncorrected |',
+                  '| --- | --- | --- |']
+        for name in errors['corrected']:
+            lines.append('| %s | %.4f | %.4f |' % (name, errors['corrected'][name], errors['uncorrected'][name]))
     table = '\n'.join(lines)
     with open(os.path.join(args.out, 'compare.md'), 'w') as f:
         f.write(table + '\n')
     print(table)
-    if 'warning' in summary.get('three_wave', {}):
-        print('warning:', summary['three_wave']['warning'])
-    plot(folder, os.path.join(args.out, 'lab-record.png'))
+    for which in ('corrected', 'uncorrected'):
+        if 'warning' in summaries[which].get('three_wave', {}):
+            print('warning (%s):' % which, summaries[which]['three_wave']['warning'])
+    plot(folders['corrected'], os.path.join(args.out, 'lab-record.png'))
 
 
 def plot(folder, path):
