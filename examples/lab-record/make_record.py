@@ -33,8 +33,8 @@ non-reflecting far end):
    transmitted signals.
 The face waves are surface strains, as the gauges read them; the specimen
 takes them for the mean strain of the section (what the gauges read and what
-the face carries differ by the radial variation, under 1 % at these
-frequencies).
+the face carries differ by the radial variation: analyze-shpb's Radial
+factors change these face waves by 0.6-1.0 %).
 
 Record: 1 ms of pre-trigger before the incident front reaches A1/A2, 2 ms
 in all at 0.25 us; offsets A1 +40 mV, A2 -25 mV, B +80 mV; white noise of

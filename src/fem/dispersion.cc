@@ -254,6 +254,48 @@ namespace kolsky::fem
                           [&](double f) { return extra(f); });
   }
 
+  double DispersionCurve::surface_to_mean_ratio(double frequency) const
+  {
+    if (relation_ != DispersionRelation::pochhammer_chree || frequency <= 0.0)
+      return 1.0;
+    const double omega = 2 * M_PI * frequency, c = phase_velocity(frequency), k2 = omega * omega / (c * c);
+    const double al2 = omega * omega / (cL_ * cL_) - k2, be2 = omega * omega / (cT_ * cT_) - k2;
+    // both sides times k² − β², which passes through 0 where c = √2 c_T
+    const double shear = k2 - be2;
+    // βJ0(βa)/J1(βa) = J0(βa) / (J1(βa)/β), even in β
+    const double beta_ratio = c0_fn(be2, a_) / b1_fn(be2, a_);
+    const double surface = shear * c0_fn(al2, a_) + 2.0 * a1_fn(al2, a_) * beta_ratio;
+    const double mean = (2.0 * shear * b1_fn(al2, a_) + 4.0 * a1_fn(al2, a_)) / a_;
+    return surface / mean;
+  }
+
+  std::vector<double> surface_to_mean(const std::vector<double> &surface, double dt, const DispersionCurve &curve,
+                                      double floor)
+  {
+    std::size_t n = 1;
+    while (n < 2 * surface.size())
+      n <<= 1;
+    // zero-padded to twice its length, so that the filter's response to
+    // one end does not wrap round onto the other
+    std::vector<std::complex<double>> x(n, 0.0);
+    for (std::size_t i = 0; i < surface.size(); ++i)
+      x[i] = surface[i];
+    fft(x, false);
+    for (std::size_t k = 1; k <= n / 2; ++k)
+      {
+        const double r = curve.surface_to_mean_ratio(double(k) / (double(n) * dt));
+        const double gain = r >= floor ? 1.0 / r : 0.0;
+        x[k] *= gain;
+        if (k != n / 2)
+          x[n - k] *= gain;
+      }
+    fft(x, true);
+    std::vector<double> out(surface.size());
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = std::real(x[i]);
+    return out;
+  }
+
   std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
                                 const std::function<double(double)> &phase_velocity)
   {

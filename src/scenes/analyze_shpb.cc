@@ -138,6 +138,11 @@ namespace kolsky::scenes
                       "velocity of the first longitudinal mode of a round bar (each bar's diameter, E, density and "
                       "Poisson's ratio), beyond the shift by c0; the summary gives the uncorrected analysis beside "
                       "it (dispersion.*). none: the shift by c0 alone.");
+          prm.declare("Radial factors", "false", dealii::Patterns::Bool(),
+                      "With the Pochhammer-Chree correction: true turns each gauge's surface strain into the mean "
+                      "strain of its bar's section, which carries the force, by the first mode's ratio of the two "
+                      "at each frequency (frequencies where the surface reads less than half the mean are "
+                      "dropped); false: the surface strain is taken for the mean.");
           prm.declare("Window end", "pulse", Selection("pulse|record"),
                       "pulse: the analysis ends when the last of the three waves is back at its baseline; record: "
                       "it runs until the record ends (into the bars' later reflections).");
@@ -200,6 +205,10 @@ namespace kolsky::scenes
           smoothing_ = prm.get_double("Smoothing");
           setup_.end_with_pulse = prm.get("Window end") == "pulse";
           correct_dispersion_ = prm.get("Dispersion correction") == "pochhammer-chree";
+          radial_factors_ = prm.get_bool("Radial factors");
+          prm.require(!radial_factors_ || correct_dispersion_, "Radial factors",
+                      "expected false unless Dispersion correction = pochhammer-chree, whose mode shape the "
+                      "factors come from");
 #if !KOLSKY_HAVE_DISPERSION_CORRECTION
           prm.require(!correct_dispersion_, "Dispersion correction",
                       "expected none: this build has no fem module, whose Pochhammer-Chree curve the correction uses");
@@ -359,8 +368,12 @@ namespace kolsky::scenes
           curves.push_back(std::make_shared<fem::DispersionCurve>(fem::DispersionRelation::pochhammer_chree,
                                                                   b.bar.youngs_modulus, b.bar.density, b.poisson,
                                                                   0.5 * b.diameter));
-        setup_.dispersion = [curves](const std::vector<double> &wave, double dt, double distance, bool incident) {
-          return fem::dispersive_shift(wave, dt, distance, *curves[incident ? 0 : 1]);
+        const bool radial = radial_factors_;
+        setup_.dispersion = [curves, radial](const std::vector<double> &wave, double dt, double distance,
+                                             bool incident) {
+          const fem::DispersionCurve &curve = *curves[incident ? 0 : 1];
+          const auto shifted = fem::dispersive_shift(wave, dt, distance, curve);
+          return radial ? fem::surface_to_mean(shifted, dt, curve) : shifted;
         };
 #endif
       }
@@ -375,7 +388,11 @@ namespace kolsky::scenes
         const auto stress = [&](const analysis::ThreeWaveResult &w) {
           return cylinder ? w.compression.peak_stress[2] : w.dynamic_tensile_strength;
         };
-        S.set("dispersion.correction", "Pochhammer-Chree phase velocity of each bar, gauge to specimen face");
+        S.set("dispersion.correction", radial_factors_ ? "Pochhammer-Chree phase velocity of each bar, gauge to "
+                                                         "specimen face, and the surface strain turned into the "
+                                                         "section's mean by the mode shape"
+                                                       : "Pochhammer-Chree phase velocity of each bar, gauge to "
+                                                         "specimen face");
         S.set("dispersion.uncorrected.peak_stress_Pa", stress(r));
         S.set("dispersion.uncorrected.peak_force_incident_face_N", r.peak_force_incident_face);
         S.set("dispersion.uncorrected.peak_force_transmitted_face_N", r.peak_force_transmitted_face);
@@ -436,7 +453,7 @@ namespace kolsky::scenes
         std::cout << " after the front reached the face" << std::endl;
       }
 
-      bool correct_dispersion_ = false;
+      bool correct_dispersion_ = false, radial_factors_ = false;
       BarInput bars_[2];
       std::string file_, shape_;
       core::CsvTable table_;

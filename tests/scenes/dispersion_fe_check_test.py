@@ -12,6 +12,12 @@ analysis: by c0 alone (correction none) or by the Pochhammer-Chree phase
 velocity (correction on). Either is compared with B over the analysed
 window: the corrected one must be well closer.
 
+Three more gauges at B's x give the section's mean strain (a Gauss rule in
+r^2). With the radial factors on (the first mode's surface-to-mean ratio per
+frequency) the analysis's waves are the section's mean: A carried to B, and
+B itself (carried a micrometre), must then come closer to B's mean than
+without them.
+
 usage: dispersion_fe_check_test.py KOLSKY BAR_PRM WORKDIR
 """
 import json
@@ -33,6 +39,13 @@ import numpy as np
 CORRECTED_MAX = 0.08
 UNCORRECTED_MIN = 0.35
 RATIO_MAX = 0.2
+# With Record/Radial factors = true the analysis turns the surface strain
+# into the section's mean (M1-M3 give B's): A carried to B against B's mean
+# 0.074 without the factors and 0.032 with them; B's own surface against its
+# mean 0.066 and 0.031 (the same on 2.5 mm cells). Margins of 1.4 on the
+# errors with the factors; the ratios are 0.43 and 0.47.
+RADIAL_MAX = 0.045
+RADIAL_RATIO_MAX = 0.6
 
 
 def run(cmd, **kw):
@@ -42,9 +55,9 @@ def run(cmd, **kw):
     return p
 
 
-def analyse(kolsky, prm, record, out, correction):
-    run([kolsky, "analyze-shpb", record, prm, "--set", f"Output/Folder={out}",
-         "--set", f"Record/Dispersion correction={correction}"])
+def analyse(kolsky, prm, record, out, correction, more=()):
+    sets = [f"Output/Folder={out}", f"Record/Dispersion correction={correction}", *more]
+    run([kolsky, "analyze-shpb", record, prm] + [x for v in sets for x in ("--set", v)])
     with h5py.File(os.path.join(out, "run.h5"), "r") as f:
         s = f["series/three_wave"]
         return {k: s[k][:] for k in s.keys()}, json.load(open(os.path.join(out, "summary.json")))
@@ -59,6 +72,9 @@ def main():
         t = f["series/gauge_A/time"][:]
         a = f["series/gauge_A/strain"][:]
         b = f["series/gauge_B/strain"][:]
+        # the section's mean strain at B by the 3-point Gauss rule in r^2
+        mean_b = (5 * f["series/gauge_M1/strain"][:] + 8 * f["series/gauge_M2/strain"][:]
+                  + 5 * f["series/gauge_M3/strain"][:]) / 18
         xa = json.load(open(os.path.join(bar_out, "summary.json")))["gauge"]["A"]["x_m"]
         xb = json.load(open(os.path.join(bar_out, "summary.json")))["gauge"]["B"]["x_m"]
     # A pre-trigger of zeros, as an oscilloscope's record would have
@@ -70,6 +86,7 @@ def main():
     noise = 1e-7  # strain; 2e-4 of the 5e-4 pulse, so the fronts are found where they are
     a = np.concatenate([np.zeros(pre), a]) + noise * rng.standard_normal(len(time))
     b = np.concatenate([np.zeros(pre), b]) + noise * rng.standard_normal(len(time))
+    mean_b = np.concatenate([np.zeros(pre), mean_b])
     record = os.path.join(work, "record.csv")
     with open(record, "w") as f:
         f.write("time,A,B\n")
@@ -103,20 +120,48 @@ subsection Specimen
   set Length = 0.005
 end
 """)
-    errors = {}
-    for correction in ("none", "pochhammer-chree"):
-        s, summary = analyse(kolsky, prm, record, os.path.join(work, correction), correction)
+    errors, mean_errors, own_errors = {}, {}, {}
+    c0 = (210e9 / 7800) ** 0.5
+    for correction, radial in (("none", "false"), ("pochhammer-chree", "false"), ("pochhammer-chree", "true")):
+        name = correction + ("+radial" if radial == "true" else "")
+        s, summary = analyse(kolsky, prm, record, os.path.join(work, name), correction,
+                             ["Record/Radial factors=" + radial])
         inc, tr = s["incident_strain"], s["transmitted_strain"]
         # the whole analysed window: B's dispersed ringing runs to its end
         # (4 % of the peak 60 us after the front)
-        errors[correction] = float(np.linalg.norm(inc - tr) / np.linalg.norm(tr))
-    print(f"relative L2 of A carried to B against B: by c0 {errors['none']:.4f}, "
+        errors[name] = float(np.linalg.norm(inc - tr) / np.linalg.norm(tr))
+        # B's section mean on the face clock, where the analysis takes B's
+        # surface from: the incident front plus (L_A + L_B) / c0
+        front = summary["three_wave"]["incident_front_at_gauge_A_s"]
+        mean = np.interp(front + (xb - xa + 1e-6) / c0 + s["time"], time, mean_b)
+        mean_errors[name] = float(np.linalg.norm(inc - mean) / np.linalg.norm(mean))
+        # B itself, turned (or not) into its section's mean at the face
+        # a micrometre away: the radial factors alone
+        own_errors[name] = float(np.linalg.norm(tr - mean) / np.linalg.norm(mean))
+    print(f"relative L2 of A carried to B against B's surface: by c0 {errors['none']:.4f}, "
           f"Pochhammer-Chree {errors['pochhammer-chree']:.4f}")
+    print(f"relative L2 of A carried to B against B's section mean: by c0 {mean_errors['none']:.4f}, "
+          f"Pochhammer-Chree {mean_errors['pochhammer-chree']:.4f}, "
+          f"with the radial factors {mean_errors['pochhammer-chree+radial']:.4f}")
+    print(f"relative L2 of B's surface against its section mean: as it is {own_errors['pochhammer-chree']:.4f}, "
+          f"with the radial factors {own_errors['pochhammer-chree+radial']:.4f}")
     ok = (errors["pochhammer-chree"] < CORRECTED_MAX and errors["none"] > UNCORRECTED_MIN
           and errors["pochhammer-chree"] < RATIO_MAX * errors["none"])
     if not ok:
         sys.exit(f"FAIL: want corrected < {CORRECTED_MAX}, uncorrected > {UNCORRECTED_MIN}, "
                  f"ratio < {RATIO_MAX}")
+    for what, e in (("A carried to B", mean_errors), ("B's own surface", own_errors)):
+        if not (e["pochhammer-chree+radial"] < RADIAL_MAX
+                and e["pochhammer-chree+radial"] < RADIAL_RATIO_MAX * e["pochhammer-chree"]):
+            sys.exit(f"FAIL: {what}: want the error against the section mean with the radial factors "
+                     f"< {RADIAL_MAX} and < {RADIAL_RATIO_MAX} of the error without them")
+    # the factors come from the correction's mode shape: without it they are refused
+    p = subprocess.run([kolsky, "analyze-shpb", record, prm, "--set", f"Output/Folder={work}/refused",
+                        "--set", "Record/Radial factors=true"], capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    if p.returncode != 2 or len(lines) != 1 or "Record/Radial factors" not in lines[0] \
+            or "Dispersion correction = pochhammer-chree" not in lines[0]:
+        sys.exit(f"FAIL: radial factors without the correction: exit {p.returncode}, {p.stderr!r}")
     print("PASS")
 
 

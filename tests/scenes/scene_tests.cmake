@@ -47,7 +47,8 @@ if(analyze_shpb IN_LIST KOLSKY_SCENES)
 endif()
 # The dispersion correction of analyze-shpb against the axisymmetric FE bar
 # (not the propagator it inverts): one surface gauge's signal carried 0.4 m
-# to a second's (dispersion_fe_check_test.py).
+# to a second's, and with the radial factors to the section's mean strain
+# there (dispersion_fe_check_test.py).
 if(analyze_shpb IN_LIST KOLSKY_SCENES AND bar_wave IN_LIST KOLSKY_SCENES)
   add_test(NAME scene.dispersion_correction_against_the_axisymmetric_bar
     COMMAND ${KOLSKY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dispersion_fe_check_test.py $<TARGET_FILE:kolsky>

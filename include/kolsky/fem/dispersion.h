@@ -47,6 +47,14 @@ namespace kolsky::fem
     /// [lo, hi] (m/s); for checks against tables.
     double solve(double frequency, double c_lo, double c_hi) const;
     double frequency_function(double c, double omega) const;
+    /// The first mode's axial strain on the surface over its mean across
+    /// the section at f (Hz), from the Pochhammer-Chree mode shape
+    /// (potentials J0(αr), J1(βr), the shear traction free at r = a):
+    ///   [J0(αa) + 2 αJ1(αa) βJ0(βa)/J1(βa) / (k²−β²)] /
+    ///   [2 J1(αa)/(αa) + 4 αJ1(αa) / ((k²−β²) a)],
+    /// 1 at f = 0, falling with f (0.97 at f a/c0 = 0.1, zero near 0.3 for
+    /// ν = 0.29). 1 for the other relations.
+    double surface_to_mean_ratio(double frequency) const;
 
   private:
     DispersionRelation relation_;
@@ -74,6 +82,13 @@ namespace kolsky::fem
   /// the incident wave, backward for the reflected and transmitted ones).
   std::vector<double> dispersive_shift(const std::vector<double> &signal, double dt, double distance,
                                        const DispersionCurve &curve);
+  /// A round bar's surface strain (what a gauge reads) turned into the mean
+  /// strain of its section (what carries the force): IFFT[FFT[s] / R(f)],
+  /// R = curve.surface_to_mean_ratio. Where R falls below `floor` the
+  /// surface holds too little of the section's strain to recover it, and
+  /// those frequencies are dropped.
+  std::vector<double> surface_to_mean(const std::vector<double> &surface, double dt, const DispersionCurve &curve,
+                                      double floor = 0.5);
   /// The same for any phase velocity c_p(f) (f in Hz, c_p in m/s).
   std::vector<double> propagate(const std::vector<double> &signal, double dt, double distance,
                                 const std::function<double(double)> &phase_velocity);
