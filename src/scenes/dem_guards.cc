@@ -126,7 +126,9 @@ namespace kolsky::scenes
         if ((p.fixity[q] & (dem::fix_x | dem::fix_y)) == (dem::fix_x | dem::fix_y))
           continue; // driven: its travel is the wall-travel check's
         const double x = p.x[q], y = p.y[q], speed = std::hypot(p.vx[q], p.vy[q]);
-        const bool outside = !(x >= domain_.x_min && x <= domain_.x_max && y >= domain_.y_min && y <= domain_.y_max);
+        // A slow particle outside is a fragment flying off, not a blow-up.
+        const bool outside = !(x >= domain_.x_min && x <= domain_.x_max && y >= domain_.y_min && y <= domain_.y_max) &&
+                             !(speed <= settings_.escape_speed);
         const bool too_fast = !(speed * dt_ <= travel_limit * p.radius[q]);
         if (!outside && !too_fast)
           continue;
@@ -137,7 +139,8 @@ namespace kolsky::scenes
           throw core::RunAborted("escape: " + where + "left the domain [" + message_number(domain_.x_min) + ", " +
                                  message_number(domain_.x_max) + "] x [" + message_number(domain_.y_min) + ", " +
                                  message_number(domain_.y_max) + "] m (the specimen grown by Integration/Escape margin = " +
-                                 message_number(settings_.escape_margin) + " of its size) at t = " +
+                                 message_number(settings_.escape_margin) + " of its size) faster than Integration/Escape "
+                                 "speed = " + message_number(settings_.escape_speed) + " m/s at t = " +
                                  message_number(t) + " s: a blow-up or a load no test reaches");
         throw core::RunAborted("escape: " + where + "moves " + message_number(speed * dt_ / p.radius[q]) +
                                " of its radius in one step of " + message_number(dt_) +
@@ -166,6 +169,21 @@ namespace kolsky::scenes
       std::to_string(model_.contacts().size()) + " contacts and " + std::to_string(wall_contacts(model_)) +
       " particles touch a wall, against " + std::to_string(state_.contacts_at_start) + " and " +
       std::to_string(state_.wall_contacts_at_start) + " at the start; " + step_.limiter() + "): " + step_.advice);
+  }
+
+  std::size_t RunGuard::particles_outside_domain() const
+  {
+    const dem::Particles &p = model_.particles();
+    std::size_t n = 0;
+    for (std::size_t q = 0; q < p.size(); ++q)
+      n += !(p.x[q] >= domain_.x_min && p.x[q] <= domain_.x_max && p.y[q] >= domain_.y_min && p.y[q] <= domain_.y_max);
+    return n;
+  }
+
+  void RunGuard::report(io::Summary &summary) const
+  {
+    report(summary, state_, domain_);
+    summary.set("guards.particles_outside_domain", particles_outside_domain());
   }
 
   void RunGuard::report(io::Summary &s, const State &state, const Domain &domain)

@@ -22,9 +22,14 @@ namespace kolsky::scenes
                   "Stop with an error when the DEM energy balance residual exceeds this fraction of the input "
                   "work (a numerical blow-up).");
     prm.declare("Escape margin", "1", Double(0),
-                "Stop with an error when the centre of a free particle leaves the specimen's extent (at the build) grown on "
-                "every side by this multiple of its larger side: a particle flung out by a blow-up or a load "
-                "no test reaches.");
+                "Stop with an error when the centre of a free particle faster than Escape speed leaves the specimen's "
+                "extent (at the build) grown on every side by this multiple of its larger side: a particle flung out "
+                "by a blow-up or a load no test reaches.");
+    prm.declare("Escape speed", "1000", Double(0),
+                "m/s. A free particle outside the escape domain stops the run only when it moves faster than this. "
+                "Slower, it is a fragment flying off and goes on ballistically (guards.particles_outside_domain "
+                "counts them at the end): a fragment leaves at about the particle velocity sigma / (rho c) of the "
+                "waves that free it, tens of m/s, and 1000 m/s in granite would take some 10 GPa.");
     prm.declare("Escape travel", "0.5", Double(0),
                 "Stop with an error when a free particle moves more than this share of its radius in one step: "
                 "its contacts then overlap by a radius between two force updates, which no finite physical case "
@@ -44,6 +49,7 @@ namespace kolsky::scenes
       energy_growth_limit = prm.get_positive("Energy growth limit");
     escape_margin = prm.get_positive("Escape margin");
     escape_travel = prm.get_positive("Escape travel");
+    escape_speed = prm.get_double("Escape speed");
     guard_interval = unsigned(prm.get_integer("Guard interval"));
   }
 

@@ -181,7 +181,7 @@ def main():
     # Poisson bulge leaves the box (the wiring of the guard in uniaxial_compression).
     folder = os.path.join(work, 'block_escape')
     code, out, s = run(kolsky, os.path.join(here, 'uniaxial_compression.prm'), folder,
-                       'Integration/Escape margin=1e-7')
+                       'Integration/Escape margin=1e-7', 'Integration/Escape speed=0')
     check_stop('escape (block)', code, out, s, folder, 'escape: particle ')
 
     # Escape in the SHPB's coupled phase: a travel limit of 1e-6 radius a

@@ -62,7 +62,8 @@ namespace kolsky::scenes
 
   /// The checks a DEM run makes every Integration/Guard interval steps, as
   /// a sampler of its time loop:
-  /// - escape: a free particle outside the domain, or moving more than
+  /// - escape: a free particle outside the domain faster than
+  ///   Integration/Escape speed (slower, a fragment flying off), or moving more than
   ///   Integration/Escape travel of its radius in one step (a speed no
   ///   finite physical case reaches: the contacts no longer resolve it);
   /// - the stable step, computed again whenever the contact list was
@@ -112,13 +113,15 @@ namespace kolsky::scenes
 
     /// time_step.changes, time_step.smallest_s, time_step.first_change_s,
     /// time_step.checks (the re-checks made),
-    /// guards.escape_domain_m (x_min, x_max, y_min, y_max).
-    void report(io::Summary &summary) const { report(summary, state_, domain_); }
+    /// guards.escape_domain_m (x_min, x_max, y_min, y_max),
+    /// guards.particles_outside_domain (fragments slower than Escape speed).
+    void report(io::Summary &summary) const;
     /// The same from a state alone (a run restarted past its guarded phase).
     static void report(io::Summary &summary, const State &state, const Domain &domain);
 
   private:
     void check_escape(double t) const;
+    std::size_t particles_outside_domain() const;
     void check_step(double t);
 
     const dem::Model &model_;

@@ -23,6 +23,7 @@ namespace kolsky::scenes
     double energy_growth_limit = 0.05; ///< share of the input work
     double escape_margin = 1.0;        ///< domain = specimen grown by this times its size on each side
     double escape_travel = 0.5;        ///< largest share of its radius a particle moves in one step
+    double escape_speed = 1000.0;      ///< m/s; slower, a particle outside the domain is a fragment flying off
     unsigned guard_interval = 10;      ///< steps between the escape and stable-step checks
     /// core::ParameterSet::setting of "Time step", to lead a message about
     /// the step the run then finds unstable.
