@@ -86,8 +86,8 @@ def bar_run(kolsky, work, name, times, strains, length, gauges, end):
     whose end carries the stress -E strain(t); their time and signals."""
     table = os.path.join(work, name + '_pulse.csv')
     # The table starts where the wave exceeds 1e-5 of its peak (the pulse is
-    # zero before the table's first row): bar_wave's energy guard takes the
-    # round-off of a bar loaded by 1e-12 of a strain for an unstable step.
+    # zero before the table's first row): the FE bar's round-off before the
+    # wave carries nothing a gauge reads.
     strains = np.asarray(strains)
     first = int(np.argmax(np.abs(strains) > 1e-5 * np.abs(strains).max()))
     with open(table, 'w') as f:

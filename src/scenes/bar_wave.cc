@@ -599,13 +599,18 @@ namespace kolsky::scenes
     }
 
     /// The energy series, and a stop when the bar's energy grows beyond ten
-    /// times the work put in (an unstable step).
+    /// times the work put in (an unstable step) and beyond 1 nJ, the DEM's
+    /// floor too: a load of round-off size (a pulse table that starts with an
+    /// earlier run's noise of either sign) stores energy its discrete work
+    /// does not match, and an unstable step passes any floor within a few
+    /// steps.
     void BarWaveRun::guard_energy(double t)
     {
+      constexpr double energy_floor_J = 1e-9;
       const WaveBarEnergy e = bar_->energy();
       energy_series_->append({t, e.kinetic, e.strain, e.dashpot_absorbed, e.external_work});
       input_peak_ = std::max(input_peak_, e.external_work + bar_->other_input());
-      if (!std::isfinite(e.total()) || e.total() > 10.0 * input_peak_ + 1e-30)
+      if (!std::isfinite(e.total()) || (e.total() > 10.0 * input_peak_ && e.total() > energy_floor_J))
         throw core::RunAborted("bar_wave: the energy of the bar grew to " + core::message_number(e.total()) +
                                " J at t = " + core::message_number(t) +
                                " s, beyond ten times the work put in; the step is unstable");
