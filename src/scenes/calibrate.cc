@@ -946,16 +946,7 @@ namespace kolsky::scenes
     void validate_scenes(const CalibrationSpec &spec, const Scenes &scenes, const std::vector<double> &start,
                          unsigned jobs, const fs::path &scratch)
     {
-      fs::create_directories(scratch);
-      struct Cleanup
-      {
-        fs::path p;
-        ~Cleanup()
-        {
-          std::error_code ec;
-          fs::remove_all(p, ec);
-        }
-      } cleanup{scratch};
+      const cases::ScratchFolder cleanup(scratch);
       const std::string exe = cases::self_executable();
       std::vector<std::vector<std::string>> commands;
       for (std::size_t k = 0; k < spec.scenes.size(); ++k)

@@ -87,6 +87,18 @@ namespace kolsky::scenes::cases
     fs::rename(partial, path);
   }
 
+  ScratchFolder::ScratchFolder(fs::path folder)
+    : path(std::move(folder))
+  {
+    fs::create_directories(path);
+  }
+
+  ScratchFolder::~ScratchFolder()
+  {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+
   int exit_code_of_set_up(const std::function<void()> &set_up, const std::string &word, int rank)
   {
     try

@@ -264,16 +264,7 @@ namespace kolsky::scenes
     void validate_cases(const SweepSpec &spec, const std::vector<SweepCase> &cases, const std::string &exe,
                         unsigned jobs, const fs::path &scratch)
     {
-      fs::create_directories(scratch);
-      struct Cleanup
-      {
-        fs::path p;
-        ~Cleanup()
-        {
-          std::error_code ec;
-          fs::remove_all(p, ec);
-        }
-      } cleanup{scratch};
+      const cases::ScratchFolder cleanup(scratch);
       const std::string sweep = spec.sweep_file;
 
       // The scene file alone first, so that its own errors are not blamed on a value.

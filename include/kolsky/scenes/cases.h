@@ -73,6 +73,17 @@ namespace kolsky::scenes::cases
 
   /// The path of this executable.
   std::string self_executable();
+
+  /// A scratch folder made now and removed with everything in it when the
+  /// object goes, also when a validation throws.
+  struct ScratchFolder
+  {
+    explicit ScratchFolder(std::filesystem::path folder);
+    ~ScratchFolder();
+    ScratchFolder(const ScratchFolder &) = delete;
+    ScratchFolder &operator=(const ScratchFolder &) = delete;
+    std::filesystem::path path;
+  };
   /// Cases at once a rank: the cores of its machine shared among the ranks
   /// on that machine.
   unsigned default_jobs(MPI_Comm comm);
